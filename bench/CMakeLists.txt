@@ -1,0 +1,13 @@
+# Benchmarks: each bench_*.cpp is one executable printing what it measured (Google Benchmark or
+# its own table). They are never run by ctest; scripts/bench.sh runs them all.
+find_package(benchmark REQUIRED)
+file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(src ${BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE fenestra_algo fenestra_io fenestra_model benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE
+    FENESTRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    FENESTRA_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+  fenestra_target_warnings(${name})
+endforeach()

@@ -1,0 +1,30 @@
+# One GoogleTest executable per layer, so the model tests link without a display or OpenCV.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Tests that read ../shared/data skip cleanly when it is absent (fresh clones, other machines).
+set(FENESTRA_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Real data for optional tests")
+
+function(fenestra_test_suite name folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    FENESTRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    FENESTRA_SHARED_DATA="${FENESTRA_SHARED_DATA}"
+    FENESTRA_CLI="$<TARGET_FILE:fenestra-cli>")
+  fenestra_target_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+fenestra_test_suite(fenestra_model_tests model fenestra_model)
+fenestra_test_suite(fenestra_io_tests io fenestra_io)
+fenestra_test_suite(fenestra_algo_tests algo fenestra_algo fenestra_io)
+fenestra_test_suite(fenestra_cli_tests cli fenestra_model)
+if(TARGET fenestra-cli AND TARGET fenestra_cli_tests)
+  add_dependencies(fenestra_cli_tests fenestra-cli)
+endif()
