@@ -1,0 +1,209 @@
+// CityGML 1.0/2.0 through libcitygml. Only citygml.h and the object headers are included: the
+// tesselator header needs GLU, and libcitygml.so carries its own GLU/xerces dependencies at run
+// time (see src/io/CMakeLists.txt), so nothing GL leaks into Fenestra's build.
+
+#include "io/formats.h"
+#include "io/io_detail.h"
+
+#include <citygml/citygml.h>
+#include <citygml/citygmllogger.h>
+#include <citygml/citymodel.h>
+#include <citygml/cityobject.h>
+#include <citygml/geometry.h>
+#include <citygml/linearring.h>
+#include <citygml/polygon.h>
+
+#include <map>
+#include <mutex>
+
+namespace fenestra::io_detail {
+namespace {
+
+class CollectingLogger : public citygml::CityGMLLogger {
+public:
+    CollectingLogger() : CityGMLLogger(LOGLEVEL::LL_ERROR) {}
+    void log(LOGLEVEL level, const std::string& message, const char* file, int line) const override {
+        if (level < LOGLEVEL::LL_ERROR) return;
+        const std::lock_guard<std::mutex> lock(m_mutex);
+        std::string m = message;
+        while (!m.empty() && (m.back() == '\n' || m.back() == '\r')) m.pop_back();
+        if (file && line >= 0) m = std::string("line ") + std::to_string(line) + ": " + m;
+        (void)file;
+        if (m_errors.empty()) m_errors = m;
+    }
+    std::string firstError() const {
+        const std::lock_guard<std::mutex> lock(m_mutex);
+        return m_errors;
+    }
+
+private:
+    mutable std::mutex m_mutex;
+    mutable std::string m_errors;
+};
+
+bool isSurfaceType(citygml::CityObject::CityObjectsType t) {
+    using T = citygml::CityObject::CityObjectsType;
+    return t == T::COT_WallSurface || t == T::COT_RoofSurface || t == T::COT_GroundSurface || t == T::COT_ClosureSurface ||
+           t == T::COT_FloorSurface || t == T::COT_InteriorWallSurface || t == T::COT_CeilingSurface ||
+           t == T::COT_OuterCeilingSurface || t == T::COT_OuterFloorSurface;
+}
+
+std::string geometryLabel(citygml::Geometry::GeometryType t) {
+    using G = citygml::Geometry::GeometryType;
+    switch (t) {
+        case G::GT_Roof: return "RoofSurface";
+        case G::GT_Wall: return "WallSurface";
+        case G::GT_Ground: return "GroundSurface";
+        case G::GT_Closure: return "ClosureSurface";
+        case G::GT_Floor: return "FloorSurface";
+        case G::GT_InteriorWall: return "InteriorWallSurface";
+        case G::GT_Ceiling: return "CeilingSurface";
+        case G::GT_OuterCeiling: return "OuterCeilingSurface";
+        case G::GT_OuterFloor: return "OuterFloorSurface";
+        default: return {};
+    }
+}
+
+struct Collected {
+    unsigned lod;
+    std::shared_ptr<const citygml::Polygon> polygon;
+    std::string label;  // empty: no semantics, inferred later from the normal
+};
+
+void collectGeometry(const citygml::Geometry& g, const std::string& label, std::vector<Collected>& out) {
+    const std::string own = geometryLabel(g.getType());
+    const std::string l = label.empty() ? own : label;
+    for (unsigned i = 0; i < g.getPolygonsCount(); ++i) out.push_back({g.getLOD(), g.getPolygon(i), l});
+    for (unsigned i = 0; i < g.getGeometriesCount(); ++i) collectGeometry(g.getGeometry(i), l, out);
+}
+
+void collectObject(const citygml::CityObject& o, const std::string& parentLabel, std::vector<Collected>& out) {
+    const std::string label = isSurfaceType(o.getType()) ? o.getTypeAsString() : parentLabel;
+    for (unsigned i = 0; i < o.getGeometriesCount(); ++i) collectGeometry(o.getGeometry(i), label, out);
+    for (unsigned i = 0; i < o.getChildCityObjectsCount(); ++i) collectObject(o.getChildCityObject(i), label, out);
+}
+
+glm::dvec3 newellNormal(const std::vector<glm::dvec3>& ring) {
+    glm::dvec3 n(0.0);
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+        const glm::dvec3& a = ring[i];
+        const glm::dvec3& b = ring[(i + 1) % ring.size()];
+        n.x += (a.y - b.y) * (a.z + b.z);
+        n.y += (a.z - b.z) * (a.x + b.x);
+        n.z += (a.x - b.x) * (a.y + b.y);
+    }
+    const double len = glm::length(n);
+    return len > 0 ? n / len : n;
+}
+
+std::string labelFromNormal(const glm::dvec3& n) {
+    if (n.z > 0.5) return "RoofSurface";
+    if (n.z < -0.5) return "GroundSurface";
+    return "WallSurface";
+}
+
+}  // namespace
+
+Mesh readCityGmlMesh(const std::string& path, MeshFileInfo& info) {
+    std::string version = "CityGML";
+    {
+        const MappedFile file(path);  // IoError for a missing file, and the version from the namespaces
+        const std::string_view head = file.view().substr(0, std::min<std::size_t>(file.size(), 1 << 16));
+        if (head.find("opengis.net/citygml/2.0") != std::string_view::npos)
+            version = "CityGML 2.0";
+        else if (head.find("opengis.net/citygml/1.0") != std::string_view::npos)
+            version = "CityGML 1.0";
+        else if (head.find("opengis.net/citygml/3.0") != std::string_view::npos)
+            throw UnsupportedError(path, "CityGML 3.0 is not supported (1.0 and 2.0 are)");
+        else if (head.find("CityModel") == std::string_view::npos)
+            throw ParseError(path, "", "not a CityGML file (no CityModel element)");
+    }
+    citygml::ParserParams params;
+    params.tesselate = true;  // only used for polygons with holes, see below
+    params.keepVertices = true;
+    params.optimize = false;
+    auto logger = std::make_shared<CollectingLogger>();
+    std::shared_ptr<const citygml::CityModel> model;
+    try {
+        model = citygml::load(path, params, logger);
+    } catch (const std::exception& e) {
+        throw ParseError(path, "", std::string("CityGML: ") + e.what());
+    }
+    if (!model) {
+        const std::string err = logger->firstError();
+        throw ParseError(path, "", "CityGML: " + (err.empty() ? std::string("cannot parse the document") : err));
+    }
+    std::vector<Collected> polys;
+    for (const auto& root : model->getRootCityObjects()) collectObject(*root, {}, polys);
+    unsigned maxLod = 0;
+    for (const auto& c : polys) maxLod = std::max(maxLod, c.lod);
+
+    Mesh mesh;
+    std::map<std::tuple<double, double, double>, std::uint32_t> index;  // exact duplicates share a vertex
+    auto vertexId = [&](const TVec3d& v) {
+        const auto key = std::make_tuple(v.x, v.y, v.z);
+        const auto it = index.find(key);
+        if (it != index.end()) return it->second;
+        const auto id = static_cast<std::uint32_t>(mesh.vertices.size());
+        mesh.vertices.emplace_back(v.x, v.y, v.z);
+        index.emplace(key, id);
+        return id;
+    };
+    std::size_t inferred = 0, triangulated = 0, degenerate = 0;
+    for (const auto& c : polys) {
+        if (c.lod != maxLod || !c.polygon) continue;
+        const auto& poly = *c.polygon;
+        const auto ext = poly.exteriorRing();
+        if (!ext) continue;
+        std::vector<TVec3d> ring = ext->getVertices();
+        if (ring.size() >= 2 && ring.front() == ring.back()) ring.pop_back();
+        std::vector<glm::dvec3> pts;
+        for (const auto& v : ring) pts.emplace_back(v.x, v.y, v.z);
+        if (pts.size() < 3) {
+            ++degenerate;
+            continue;
+        }
+        glm::dvec3 normal = newellNormal(pts);
+        if (poly.negNormal()) normal = -normal;
+        std::string label = c.label;
+        if (label.empty()) {
+            label = labelFromNormal(normal);
+            ++inferred;
+        }
+        if (poly.interiorRings().empty()) {
+            std::vector<std::uint32_t> f;
+            for (const auto& v : ring) f.push_back(vertexId(v));
+            if (poly.negNormal()) std::reverse(f.begin(), f.end());
+            mesh.faces.push_back(std::move(f));
+            mesh.faceLabels.push_back(label);
+            continue;
+        }
+        // A polygon with holes: our faces are simple polygons, so take libcitygml's triangles.
+        const auto& verts = poly.getVertices();
+        const auto& idx = poly.getIndices();
+        ++triangulated;
+        for (std::size_t k = 0; k + 2 < idx.size(); k += 3) {
+            if (idx[k] >= verts.size() || idx[k + 1] >= verts.size() || idx[k + 2] >= verts.size()) continue;
+            std::vector<std::uint32_t> f{vertexId(verts[idx[k]]), vertexId(verts[idx[k + 1]]), vertexId(verts[idx[k + 2]])};
+            std::vector<glm::dvec3> tri{glm::dvec3(verts[idx[k]].x, verts[idx[k]].y, verts[idx[k]].z),
+                                        glm::dvec3(verts[idx[k + 1]].x, verts[idx[k + 1]].y, verts[idx[k + 1]].z),
+                                        glm::dvec3(verts[idx[k + 2]].x, verts[idx[k + 2]].y, verts[idx[k + 2]].z)};
+            if (glm::dot(newellNormal(tri), normal) < 0) std::reverse(f.begin(), f.end());
+            mesh.faces.push_back(std::move(f));
+            mesh.faceLabels.push_back(label);
+        }
+    }
+    for (const auto& v : mesh.vertices)
+        if (!isFinite(v)) throw ParseError(path, "", "a vertex has a non-finite coordinate");
+    if (mesh.faces.empty()) throw ParseError(path, "", "CityGML file contains no polygons");
+    info.format = version + " (LoD" + std::to_string(maxLod) + ")";
+    info.crs = model->getSRSName();
+    if (info.crs.empty() && !model->getRootCityObjects().empty()) info.crs = model->getRootCityObjects().front()->getEnvelope().srsName();
+    if (inferred) info.notes.push_back(std::to_string(inferred) + " polygons without semantics labelled from their normal");
+    if (triangulated) info.notes.push_back(std::to_string(triangulated) + " polygons with holes triangulated");
+    if (degenerate) info.notes.push_back(std::to_string(degenerate) + " degenerate polygons dropped");
+    applyMeshOrigin(mesh);
+    return mesh;
+}
+
+}  // namespace fenestra::io_detail

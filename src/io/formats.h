@@ -1,0 +1,37 @@
+#pragma once
+// Internal: the per-format readers and writers behind point_cloud_io.h and mesh_io.h. Each throws
+// as its public counterpart documents; `info` is always filled (format, properties).
+
+#include "io/mesh_io.h"
+#include "io/point_cloud_io.h"
+
+#include <string>
+
+namespace fenestra::io_detail {
+
+PointCloud readPlyPoints(const std::string& path, PointCloudFileInfo& info);
+PointCloud readAsciiPoints(const std::string& path, PointCloudFileInfo& info);
+PointCloud readLasPoints(const std::string& path, PointCloudFileInfo& info);
+PointCloud readPcdPoints(const std::string& path, PointCloudFileInfo& info);
+
+void writePlyPoints(const std::string& path, const PointCloud& cloud);
+void writeXyzPoints(const std::string& path, const PointCloud& cloud);
+
+/// True when the PLY file's header declares a non-empty face element (a mesh, not a cloud).
+bool plyHasFaces(const std::string& path);
+
+Mesh readPlyMesh(const std::string& path, MeshFileInfo& info);
+Mesh readObjMesh(const std::string& path, MeshFileInfo& info);
+Mesh readOffMesh(const std::string& path, MeshFileInfo& info);
+Mesh readCityGmlMesh(const std::string& path, MeshFileInfo& info);
+Mesh readCityJsonMesh(const std::string& path, MeshFileInfo& info);
+
+void writePlyMesh(const std::string& path, const Mesh& mesh);
+void writeObjMesh(const std::string& path, const Mesh& mesh);
+void writeOffMesh(const std::string& path, const Mesh& mesh);
+
+/// Moves a mesh read in world coordinates into the global-shift convention (origin chosen from the
+/// bounding-box minimum by chooseOrigin, vertices made relative to it).
+void applyMeshOrigin(Mesh& mesh);
+
+}  // namespace fenestra::io_detail
