@@ -87,10 +87,10 @@ struct ScannerSpec {
     ScannerMode mode = ScannerMode::Mobile;
     double distance = 10.0;
     double height = 2.2;
-    double extend = 12.0;
+    double extend = 8.0;
     double stationSpacing = 8.0;     // Stations mode
     double rangeMax = 60.0;          // no return beyond this range
-    double elevationMinDeg = -40.0;  // profile / station elevation field of view (0 = horizontal)
+    double elevationMinDeg = -25.0;  // profile / station elevation field of view (0 = horizontal)
     double elevationMaxDeg = 85.0;
     double maxIncidenceDeg = 86.0;   // grazing rays beyond this incidence give no return
 };
