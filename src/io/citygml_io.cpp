@@ -106,6 +106,7 @@ std::string labelFromNormal(const glm::dvec3& n) {
 
 Mesh readCityGmlMesh(const std::string& path, MeshFileInfo& info) {
     std::string version = "CityGML";
+    std::string srsInText;
     {
         const MappedFile file(path);  // IoError for a missing file, and the version from the namespaces
         const std::string_view head = file.view().substr(0, std::min<std::size_t>(file.size(), 1 << 16));
@@ -117,9 +118,14 @@ Mesh readCityGmlMesh(const std::string& path, MeshFileInfo& info) {
             throw UnsupportedError(path, "CityGML 3.0 is not supported (1.0 and 2.0 are)");
         else if (head.find("CityModel") == std::string_view::npos)
             throw ParseError(path, "", "not a CityGML file (no CityModel element)");
+        const auto s = file.view().find("srsName=\"");
+        if (s != std::string_view::npos) {
+            const auto e = file.view().find('"', s + 9);
+            if (e != std::string_view::npos && e - s < 200) srsInText = std::string(file.view().substr(s + 9, e - s - 9));
+        }
     }
     citygml::ParserParams params;
-    params.tesselate = true;  // only used for polygons with holes, see below
+    params.tesselate = false;  // holes are bridged below; libcitygml's tesselator needs GLU
     params.keepVertices = true;
     params.optimize = false;
     auto logger = std::make_shared<CollectingLogger>();
@@ -149,7 +155,7 @@ Mesh readCityGmlMesh(const std::string& path, MeshFileInfo& info) {
         index.emplace(key, id);
         return id;
     };
-    std::size_t inferred = 0, triangulated = 0, degenerate = 0;
+    std::size_t inferred = 0, bridged = 0, degenerate = 0;
     for (const auto& c : polys) {
         if (c.lod != maxLod || !c.polygon) continue;
         const auto& poly = *c.polygon;
@@ -170,37 +176,40 @@ Mesh readCityGmlMesh(const std::string& path, MeshFileInfo& info) {
             label = labelFromNormal(normal);
             ++inferred;
         }
+        std::vector<std::uint32_t> f;
         if (poly.interiorRings().empty()) {
-            std::vector<std::uint32_t> f;
             for (const auto& v : ring) f.push_back(vertexId(v));
-            if (poly.negNormal()) std::reverse(f.begin(), f.end());
-            mesh.faces.push_back(std::move(f));
-            mesh.faceLabels.push_back(label);
-            continue;
+        } else {
+            // One face per surface even with holes (courtyards): keyhole bridges, see polygon_holes.cpp.
+            std::vector<glm::dvec3> all = pts;
+            std::vector<std::size_t> outer(pts.size());
+            for (std::size_t k = 0; k < pts.size(); ++k) outer[k] = k;
+            std::vector<std::vector<std::size_t>> holes;
+            for (const auto& inner : poly.interiorRings()) {
+                std::vector<TVec3d> hr = inner->getVertices();
+                if (hr.size() >= 2 && hr.front() == hr.back()) hr.pop_back();
+                if (hr.size() < 3) continue;
+                holes.emplace_back();
+                for (const auto& v : hr) {
+                    holes.back().push_back(all.size());
+                    all.emplace_back(v.x, v.y, v.z);
+                }
+            }
+            for (auto k : bridgeHoles(all, outer, holes)) f.push_back(vertexId(TVec3d(all[k].x, all[k].y, all[k].z)));
+            ++bridged;
         }
-        // A polygon with holes: our faces are simple polygons, so take libcitygml's triangles.
-        const auto& verts = poly.getVertices();
-        const auto& idx = poly.getIndices();
-        ++triangulated;
-        for (std::size_t k = 0; k + 2 < idx.size(); k += 3) {
-            if (idx[k] >= verts.size() || idx[k + 1] >= verts.size() || idx[k + 2] >= verts.size()) continue;
-            std::vector<std::uint32_t> f{vertexId(verts[idx[k]]), vertexId(verts[idx[k + 1]]), vertexId(verts[idx[k + 2]])};
-            std::vector<glm::dvec3> tri{glm::dvec3(verts[idx[k]].x, verts[idx[k]].y, verts[idx[k]].z),
-                                        glm::dvec3(verts[idx[k + 1]].x, verts[idx[k + 1]].y, verts[idx[k + 1]].z),
-                                        glm::dvec3(verts[idx[k + 2]].x, verts[idx[k + 2]].y, verts[idx[k + 2]].z)};
-            if (glm::dot(newellNormal(tri), normal) < 0) std::reverse(f.begin(), f.end());
-            mesh.faces.push_back(std::move(f));
-            mesh.faceLabels.push_back(label);
-        }
+        if (poly.negNormal()) std::reverse(f.begin(), f.end());
+        mesh.faces.push_back(std::move(f));
+        mesh.faceLabels.push_back(label);
     }
     for (const auto& v : mesh.vertices)
         if (!isFinite(v)) throw ParseError(path, "", "a vertex has a non-finite coordinate");
     if (mesh.faces.empty()) throw ParseError(path, "", "CityGML file contains no polygons");
     info.format = version + " (LoD" + std::to_string(maxLod) + ")";
     info.crs = model->getSRSName();
-    if (info.crs.empty() && !model->getRootCityObjects().empty()) info.crs = model->getRootCityObjects().front()->getEnvelope().srsName();
+    if (info.crs.empty()) info.crs = srsInText;  // libcitygml keeps only the model envelope's srsName
     if (inferred) info.notes.push_back(std::to_string(inferred) + " polygons without semantics labelled from their normal");
-    if (triangulated) info.notes.push_back(std::to_string(triangulated) + " polygons with holes triangulated");
+    if (bridged) info.notes.push_back(std::to_string(bridged) + " polygons with holes joined into keyhole faces");
     if (degenerate) info.notes.push_back(std::to_string(degenerate) + " degenerate polygons dropped");
     applyMeshOrigin(mesh);
     return mesh;

@@ -47,20 +47,46 @@ void addSurface(Context& c, const json& surface, const json* semantic, const jso
                 const std::string& where) {
     if (!surface.is_array() || surface.empty() || !surface[0].is_array())
         throw ParseError(c.path, "", where + ": a surface must be an array of rings");
-    c.holes += surface.size() - 1;
+    auto ringOf = [&](const json& r, std::vector<std::uint32_t>& ids) {
+        if (!r.is_array()) throw ParseError(c.path, "", where + ": a ring must be an array of vertex indices");
+        for (const auto& idx : r) {
+            if (!idx.is_number_integer() || idx.get<long long>() < 0 || idx.get<std::size_t>() >= c.vertices.size())
+                throw ParseError(c.path, "", where + ": vertex index " + idx.dump() + " is out of range (" +
+                                                 std::to_string(c.vertices.size()) + " vertices)");
+            ids.push_back(idx.get<std::uint32_t>());
+        }
+        if (ids.size() >= 2 && ids.front() == ids.back()) ids.pop_back();
+    };
     std::vector<std::uint32_t> f;
+    ringOf(surface[0], f);
     std::vector<glm::dvec3> pts;
-    for (const auto& idx : surface[0]) {
-        if (!idx.is_number_integer() || idx.get<long long>() < 0 || idx.get<std::size_t>() >= c.vertices.size())
-            throw ParseError(c.path, "", where + ": vertex index " + idx.dump() + " is out of range (" +
-                                             std::to_string(c.vertices.size()) + " vertices)");
-        f.push_back(idx.get<std::uint32_t>());
-        pts.push_back(c.vertices[f.back()]);
-    }
-    if (f.size() >= 2 && f.front() == f.back()) f.pop_back();
+    for (auto v : f) pts.push_back(c.vertices[v]);
     if (f.size() < 3) {
         ++c.degenerate;
         return;
+    }
+    if (surface.size() > 1) {
+        // Inner rings: one keyhole face per surface, as for CityGML (polygon_holes.cpp).
+        std::vector<std::uint32_t> all = f;
+        std::vector<std::size_t> outer(f.size());
+        for (std::size_t k = 0; k < f.size(); ++k) outer[k] = k;
+        std::vector<std::vector<std::size_t>> holes;
+        for (std::size_t r = 1; r < surface.size(); ++r) {
+            std::vector<std::uint32_t> h;
+            ringOf(surface[r], h);
+            if (h.size() < 3) continue;
+            holes.emplace_back();
+            for (auto v : h) {
+                holes.back().push_back(all.size());
+                all.push_back(v);
+            }
+        }
+        std::vector<glm::dvec3> allPts;
+        for (auto v : all) allPts.push_back(c.vertices[v]);
+        std::vector<std::uint32_t> keyhole;
+        for (auto k : bridgeHoles(allPts, outer, holes)) keyhole.push_back(all[k]);
+        f = std::move(keyhole);
+        ++c.holes;
     }
     std::string label;
     if (semantic && semantic->is_number_integer() && surfaces && surfaces->is_array()) {
@@ -199,7 +225,7 @@ Mesh readCityJsonMesh(const std::string& path, MeshFileInfo& info) {
         const auto slash = rs.rfind('/');
         info.crs = (p != std::string::npos && slash != std::string::npos) ? "EPSG:" + rs.substr(slash + 1) : rs;
     }
-    if (c.holes) info.notes.push_back(std::to_string(c.holes) + " inner rings (holes) dropped");
+    if (c.holes) info.notes.push_back(std::to_string(c.holes) + " surfaces with holes joined into keyhole faces");
     if (c.inferred) info.notes.push_back(std::to_string(c.inferred) + " surfaces without semantics labelled from their normal");
     if (c.degenerate) info.notes.push_back(std::to_string(c.degenerate) + " degenerate surfaces dropped");
     if (skippedTypes) info.notes.push_back(std::to_string(skippedTypes) + " geometries of other types (points, lines, instances) skipped");

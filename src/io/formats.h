@@ -5,7 +5,10 @@
 #include "io/mesh_io.h"
 #include "io/point_cloud_io.h"
 
+#include <glm/glm.hpp>
+
 #include <string>
+#include <vector>
 
 namespace fenestra::io_detail {
 
@@ -29,6 +32,12 @@ Mesh readCityJsonMesh(const std::string& path, MeshFileInfo& info);
 void writePlyMesh(const std::string& path, const Mesh& mesh);
 void writeObjMesh(const std::string& path, const Mesh& mesh);
 void writeOffMesh(const std::string& path, const Mesh& mesh);
+
+/// Joins the inner rings `holes` to the ring `outer` (indices into `points`, one planar polygon) by
+/// zero-width bridges and returns the single "keyhole" loop. Holes are reoriented opposite to the
+/// outline; a bridge never crosses an edge unless the input leaves no other choice.
+std::vector<std::size_t> bridgeHoles(const std::vector<glm::dvec3>& points, const std::vector<std::size_t>& outer,
+                                     std::vector<std::vector<std::size_t>> holes);
 
 /// Moves a mesh read in world coordinates into the global-shift convention (origin chosen from the
 /// bounding-box minimum by chooseOrigin, vertices made relative to it).

@@ -58,8 +58,60 @@ void applyMeshOrigin(Mesh& mesh) {
     mesh.origin = o;
 }
 
+namespace {
+
+/// tinyobjloader reads "v a b c" as zeros and reports bad indices without a line, so vertex and face
+/// lines are checked here first, with line numbers. Also gives IoError for a missing file.
+void validateObj(const std::string& path) {
+    const MappedFile file(path);
+    const char* p = file.data();
+    const char* end = p + file.size();
+    std::size_t line = 0, vertices = 0;
+    while (p < end) {
+        const char* e = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
+        if (!e) e = end;
+        ++line;
+        const char* q = p;
+        p = e < end ? e + 1 : end;
+        while (q < e && (*q == ' ' || *q == '\t')) ++q;
+        if (e - q < 2 || !(q[1] == ' ' || q[1] == '\t') || (q[0] != 'v' && q[0] != 'f')) continue;
+        const bool isVertex = q[0] == 'v';
+        q += 2;
+        std::size_t tokens = 0;
+        while (true) {
+            while (q < e && (*q == ' ' || *q == '\t' || *q == '\r')) ++q;
+            if (q >= e) break;
+            const char* t = q;
+            while (q < e && *q != ' ' && *q != '\t' && *q != '\r') ++q;
+            const std::string_view tok(t, static_cast<std::size_t>(q - t));
+            if (tok[0] == '#') break;
+            ++tokens;
+            if (isVertex) {
+                double v;
+                if (tokens <= 3 && parseDouble(t, q, v) != q)
+                    throw ParseError(path, lineWhere(line), quoteToken(tok) + " is not a number (in a vertex)");
+            } else {
+                long long idx = 0;
+                const auto r = std::from_chars(t, q, idx);
+                if (r.ec != std::errc() || (r.ptr != q && *r.ptr != '/') || idx == 0)
+                    throw ParseError(path, lineWhere(line), quoteToken(tok) + " is not a vertex reference (in a face)");
+                const long long resolved = idx > 0 ? idx : static_cast<long long>(vertices) + idx + 1;
+                if (resolved < 1 || resolved > static_cast<long long>(vertices))
+                    throw ParseError(path, lineWhere(line), "face refers to vertex " + std::to_string(idx) + ", but only " +
+                                                                std::to_string(vertices) + " vertices are defined before it");
+            }
+        }
+        if (isVertex) {
+            if (tokens < 3) throw ParseError(path, lineWhere(line), "a vertex needs 3 coordinates, found " + std::to_string(tokens));
+            ++vertices;
+        }
+    }
+}
+
+}  // namespace
+
 Mesh readObjMesh(const std::string& path, MeshFileInfo& info) {
-    { const MappedFile probe(path); }  // IoError with errno for a missing file, before tinyobjloader
+    validateObj(path);
     tinyobj::ObjReaderConfig config;
     config.triangulate = false;
     config.vertex_color = false;
@@ -130,6 +182,7 @@ public:
             }
         }
         if (m_pos >= m_data.size()) return false;
+        m_tokenLine = m_line;
         const std::size_t s = m_pos;
         while (m_pos < m_data.size() && !std::isspace(static_cast<unsigned char>(m_data[m_pos])) && m_data[m_pos] != '#') ++m_pos;
         tok = m_data.substr(s, m_pos - s);
@@ -137,7 +190,7 @@ public:
     }
     double number(const std::string& what) {
         std::string_view t;
-        if (!next(t)) throw ParseError(m_path, lineWhere(m_line), "file ends inside " + what);
+        if (!next(t)) throw ParseError(m_path, lineWhere(m_tokenLine), "file ends inside " + what);  // last line with content
         double v;
         if (parseDouble(t.data(), t.data() + t.size(), v) != t.data() + t.size())
             throw ParseError(m_path, lineWhere(m_line), quoteToken(t) + " is not a number (in " + what + ")");
@@ -159,6 +212,7 @@ private:
     std::string_view m_data;
     std::size_t m_pos = 0;
     std::size_t m_line = 1;
+    std::size_t m_tokenLine = 1;
 };
 
 }  // namespace

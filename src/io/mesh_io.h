@@ -7,8 +7,9 @@
 // minimum rounded to whole metres as Mesh::origin (vertices relative to it); writers add it back.
 // Face labels: CityGML/CityJSON semantic surface types ("WallSurface", "RoofSurface",
 // "GroundSurface", …; the city object's type when a surface has no semantics); OBJ group names.
-// CityGML polygons with holes are triangulated by libcitygml (each triangle keeps the label);
-// CityJSON inner rings are dropped and counted in MeshFileInfo::notes.
+// CityGML/CityJSON polygons with holes (courtyards) stay one face each: every inner ring is joined
+// to the outline by a zero-width bridge ("keyhole" face, its bridge vertices appear twice);
+// MeshFileInfo::notes counts them.
 // Of several LoDs in one file the highest is read.
 //
 // Errors: IoError, ParseError (naming line or byte), UnsupportedError, as in point_cloud_io.h.
