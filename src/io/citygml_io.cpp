@@ -27,11 +27,11 @@ public:
         const std::lock_guard<std::mutex> lock(m_mutex);
         std::string m = message;
         while (!m.empty() && (m.back() == '\n' || m.back() == '\r')) m.pop_back();
-        if (file && line >= 0) m = std::string("line ") + std::to_string(line) + ": " + m;
-        (void)file;
-        if (m_errors.empty()) m_errors = m;
+        (void)file;  // file/line are libcitygml's own source location, not the document's
+        (void)line;
+        m_errors = m;  // the last error is the one that stopped the parser
     }
-    std::string firstError() const {
+    std::string lastError() const {
         const std::lock_guard<std::mutex> lock(m_mutex);
         return m_errors;
     }
@@ -118,6 +118,11 @@ Mesh readCityGmlMesh(const std::string& path, MeshFileInfo& info) {
             throw UnsupportedError(path, "CityGML 3.0 is not supported (1.0 and 2.0 are)");
         else if (head.find("CityModel") == std::string_view::npos)
             throw ParseError(path, "", "not a CityGML file (no CityModel element)");
+        // Truncation is the common corruption; xerces reports it through an exception type we cannot
+        // catch by name, so say it precisely here.
+        const std::string_view tail = file.view().substr(file.size() > 512 ? file.size() - 512 : 0);
+        if (tail.find("CityModel>") == std::string_view::npos)
+            throw ParseError(path, byteWhere(file.size()), "file ends before the closing CityModel tag (truncated?)");
         const auto s = file.view().find("srsName=\"");
         if (s != std::string_view::npos) {
             const auto e = file.view().find('"', s + 9);
@@ -134,9 +139,14 @@ Mesh readCityGmlMesh(const std::string& path, MeshFileInfo& info) {
         model = citygml::load(path, params, logger);
     } catch (const std::exception& e) {
         throw ParseError(path, "", std::string("CityGML: ") + e.what());
+    } catch (...) {
+        // xerces-c throws its own exception types (SAXParseException …), which we cannot name
+        // without its headers; the logger usually holds the parser's message with the line.
+        const std::string err = logger->lastError();
+        throw ParseError(path, "", "CityGML: malformed XML" + (err.empty() ? std::string() : " (last parser message: " + err + ")"));
     }
     if (!model) {
-        const std::string err = logger->firstError();
+        const std::string err = logger->lastError();
         throw ParseError(path, "", "CityGML: " + (err.empty() ? std::string("cannot parse the document") : err));
     }
     std::vector<Collected> polys;
