@@ -244,7 +244,11 @@ ScanResult scanBuilding(const BuildingSpec& spec, const ScanOptions& options) {
     PointCloud& cloud = result.cloud;
     cloud.origin = spec.origin;
     cloud.scalars = {{"class", {}}, {"wall", {}}, {"element", {}}};
-    const std::size_t reserve = options.targetPoints > 0 ? options.targetPoints + options.targetPoints / 8 : 0;
+    // Growing five vectors of millions of elements by doubling costs more than the ray casting;
+    // with a fixed step, about 40 % of the rays return on the default street scene.
+    const std::size_t reserve = options.targetPoints > 0
+                                    ? options.targetPoints + options.targetPoints / 8
+                                    : static_cast<std::size_t>(0.4 * scanner.estimateRays(pattern));
     cloud.positions.reserve(reserve);
     cloud.intensity.reserve(reserve);
     for (auto& s : cloud.scalars) s.values.reserve(reserve);
