@@ -1,0 +1,33 @@
+#pragma once
+// 2.5-D export of a modeled façade (Musialski et al. 2012, Fig. 10 g): every leaf becomes a
+// rectangle at its (inherited) depth, joined to its neighbours by side walls where depths differ,
+// textured with the photo; and the label map of the leaves' semantic classes.
+//
+// 3-D frame of the OBJ: metres (Facade::metresPerUnit), x to the right, y UP (image row 0 is the
+// top of the façade), z towards the viewer (depth > 0 protrudes). For a LiDAR wall with a
+// WallFrame the façade is placed in the scan's coordinates instead. One OBJ object per façade;
+// the MTL references each façade's image relative to the OBJ's folder.
+
+#include "model/document.h"
+
+#include <string>
+
+namespace fenestra {
+
+struct ObjExportStats {
+    std::size_t leaves = 0;
+    std::size_t faces = 0;
+    std::size_t vertices = 0;
+};
+
+/// Writes OUT.obj and OUT.mtl (beside it) atomically. Throws InvalidStateError for a document
+/// without façades, IoError when a file cannot be written.
+ObjExportStats exportObj(const Document& doc, const std::string& objPath);
+
+/// The label map of façade `facadeIndex`: an 8-bit single-channel PNG (image size) whose value at a
+/// pixel is labelIndex() of the effective semantic class of the leaf covering the pixel centre
+/// (0 = unset; the mapping is in docs/project-format.md). Throws InvalidArgumentError for a bad
+/// index, IoError when the file cannot be written.
+void exportLabelMap(const Document& doc, int facadeIndex, const std::string& pngPath);
+
+}  // namespace fenestra
