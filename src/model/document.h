@@ -5,6 +5,7 @@
 #include "model/facade.h"
 #include "model/group.h"
 #include "model/operation_log.h"
+#include "model/scan_layer.h"
 #include "model/shape_tree.h"
 
 #include <cstdint>
@@ -47,6 +48,10 @@ public:
     int nextClusterId() const { return m_nextClusterId; }
     void setNextClusterId(int id) { m_nextClusterId = id; }
 
+    /// Point clouds and meshes loaded for inspection (scan_layer.h); changed only by commands.
+    ScanLayers& scans() { return m_scans; }
+    const ScanLayers& scans() const { return m_scans; }
+
     OperationLog& log() { return m_log; }
     const OperationLog& log() const { return m_log; }
 
@@ -64,6 +69,7 @@ private:
     std::vector<Facade> m_facades;
     std::vector<Group> m_groups;
     OperationLog m_log;
+    ScanLayers m_scans;
     GroupId m_nextGroupId = 1;
     int m_nextClusterId = 0;
     std::uint64_t m_revision = 0;

@@ -1,0 +1,85 @@
+#pragma once
+// Scan layers: point clouds and meshes loaded into a document for inspection (issue 4).
+//
+// A layer's geometry (PointCloud / Mesh) is immutable once loaded and shared by pointer, so undo
+// never copies millions of points. What a user edits is the per-point state (selected, hidden,
+// deleted): one byte per point, changed only through commands (commands/point_commands.h).
+// Deleting marks points Deleted; they are skipped by views, picking results and measurements and
+// dropped when the layer is exported. Coordinates: world = cloud->origin + position (metres, z up),
+// see point_cloud.h and mesh.h.
+
+#include "model/mesh.h"
+#include "model/point_cloud.h"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace fenestra {
+
+using ScanLayerId = std::uint32_t;
+inline constexpr ScanLayerId kNoScanLayer = 0;
+
+/// Bit flags of ScanLayer::pointStates.
+enum PointStateBits : std::uint8_t {
+    kPointSelected = 1u << 0,
+    kPointHidden = 1u << 1,
+    kPointDeleted = 1u << 2,
+};
+
+struct ScanLayer {
+    ScanLayerId id = kNoScanLayer;
+    std::string name;        // shown in the layer list ("scan.ply")
+    std::string sourcePath;  // file it was read from; empty for generated data
+    /// Exactly one of cloud / mesh is set.
+    std::shared_ptr<const PointCloud> cloud;
+    std::shared_ptr<const Mesh> mesh;
+    /// Empty (all points in the default state) or cloud->size() bytes of PointStateBits.
+    std::vector<std::uint8_t> pointStates;
+    bool visible = true;
+    /// Incremented whenever pointStates change; the renderer re-uploads the state buffer when it
+    /// differs from what it drew last (geometry is uploaded once per layer id).
+    std::uint64_t stateVersion = 0;
+
+    bool isCloud() const { return cloud != nullptr; }
+    bool isMesh() const { return mesh != nullptr; }
+    std::size_t pointCount() const { return cloud ? cloud->size() : 0; }
+    std::uint8_t state(std::size_t i) const { return pointStates.empty() ? 0 : pointStates[i]; }
+    /// True unless the point is hidden or deleted.
+    bool pointVisible(std::size_t i) const { return (state(i) & (kPointHidden | kPointDeleted)) == 0; }
+    /// Allocates pointStates (all zero) if it is still empty.
+    void ensureStates();
+    /// The layer's global shift (cloud or mesh origin).
+    glm::dvec3 origin() const;
+    std::size_t countWith(std::uint8_t bits) const;
+};
+
+/// The document's scan layers in display order.
+class ScanLayers {
+public:
+    /// Throws InvalidArgumentError if the id is kNoScanLayer or already used, or if the layer has
+    /// neither or both of cloud and mesh, or pointStates has the wrong size.
+    void add(ScanLayer layer, std::size_t position);
+    void add(ScanLayer layer) { add(std::move(layer), m_layers.size()); }
+    /// Removes and returns the layer; `position` receives its index. Throws InvalidArgumentError.
+    ScanLayer remove(ScanLayerId id, std::size_t* position = nullptr);
+
+    const ScanLayer* find(ScanLayerId id) const;
+    /// Throw InvalidArgumentError ("no scan layer with id N").
+    const ScanLayer& get(ScanLayerId id) const;
+    ScanLayer& edit(ScanLayerId id);
+
+    const std::vector<ScanLayer>& all() const { return m_layers; }
+    std::size_t size() const { return m_layers.size(); }
+    bool empty() const { return m_layers.empty(); }
+
+    ScanLayerId allocateId() { return m_nextId++; }
+    ScanLayerId nextId() const { return m_nextId; }
+
+private:
+    std::vector<ScanLayer> m_layers;
+    ScanLayerId m_nextId = 1;
+};
+
+}  // namespace fenestra
