@@ -32,7 +32,9 @@ find_package(Threads REQUIRED)
 add_subdirectory(src/model)
 add_subdirectory(src/io)
 add_subdirectory(src/algo)
-# The render layer and the studio are added here once they exist (issue 3).
+# The render layer and the studio (issue 3).
+add_subdirectory(src/render)
+add_subdirectory(src/app)
 add_subdirectory(src/cli)
 
 if(FENESTRA_BUILD_TESTS)

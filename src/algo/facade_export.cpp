@@ -99,6 +99,74 @@ std::string mtlName(std::size_t facade) { return "facade" + std::to_string(facad
 
 }  // namespace
 
+std::vector<TexturedQuad> extrudeFacade(const Document& doc, std::size_t fi, std::size_t* leafCount) {
+    if (fi >= doc.facades().size()) throw InvalidArgumentError("no façade " + std::to_string(fi) + " to extrude");
+    const Facade& f = doc.facades()[fi];
+    const Frame frame{f};
+    std::vector<Leaf> leaves;
+    double base = 0.0;
+    for (NodeId id : doc.tree().leaves(f.root)) {
+        leaves.push_back({doc.tree().shape(id).rect, doc.tree().effectiveDepth(id)});
+        base = std::min(base, leaves.back().depth);
+    }
+    if (leafCount) *leafCount = leaves.size();
+    std::vector<TexturedQuad> quads;
+    auto emit = [&](const glm::dvec3 (&p)[4], const double (&t)[4][2]) {
+        TexturedQuad q;
+        for (int i = 0; i < 4; ++i) {
+            q.p[i] = p[i];
+            q.uv[i][0] = t[i][0];
+            q.uv[i][1] = t[i][1];
+        }
+        quads.push_back(q);
+    };
+    const double W = f.imageWidth;
+    const double H = f.imageHeight;
+    auto uv = [&](double x, double y) { return std::array<double, 2>{x / W, 1.0 - y / H}; };
+    for (std::size_t i = 0; i < leaves.size(); ++i) {
+        const Rect& r = leaves[i].r;
+        const double d = leaves[i].depth;
+        // Front face: corners bottom-left, bottom-right, top-right, top-left (counter-clockwise from +z).
+        const glm::dvec3 p[4] = {frame(r.x, r.bottom(), d), frame(r.right(), r.bottom(), d), frame(r.right(), r.y, d), frame(r.x, r.y, d)};
+        const auto t0 = uv(r.x, r.bottom()), t1 = uv(r.right(), r.bottom()), t2 = uv(r.right(), r.y), t3 = uv(r.x, r.y);
+        const double t[4][2] = {{t0[0], t0[1]}, {t1[0], t1[1]}, {t2[0], t2[1]}, {t3[0], t3[1]}};
+        emit(p, t);
+        // Side walls wherever the neighbour (or the border) is lower, facing outwards.
+        for (int side = 0; side < 4; ++side) {
+            for (const WallPiece& piece : exposedPieces(leaves, i, side, base)) {
+                glm::dvec3 q[4];
+                std::array<double, 2> e0, e1;
+                if (side < 2) {
+                    const double x = side == 0 ? r.x : r.right();
+                    // Along y: piece.a0 (upper) .. piece.a1 (lower) in image rows.
+                    const double yTop = piece.a0, yBot = piece.a1;
+                    if (side == 0) {  // faces -x
+                        q[0] = frame(x, yBot, piece.lowDepth); q[1] = frame(x, yBot, d); q[2] = frame(x, yTop, d); q[3] = frame(x, yTop, piece.lowDepth);
+                    } else {          // faces +x
+                        q[0] = frame(x, yBot, d); q[1] = frame(x, yBot, piece.lowDepth); q[2] = frame(x, yTop, piece.lowDepth); q[3] = frame(x, yTop, d);
+                    }
+                    e0 = uv(x, yBot);
+                    e1 = uv(x, yTop);
+                } else {
+                    const double y = side == 2 ? r.y : r.bottom();
+                    const double xl = piece.a0, xr = piece.a1;
+                    if (side == 2) {  // top, faces +y
+                        q[0] = frame(xl, y, d); q[1] = frame(xr, y, d); q[2] = frame(xr, y, piece.lowDepth); q[3] = frame(xl, y, piece.lowDepth);
+                    } else {          // bottom, faces -y
+                        q[0] = frame(xl, y, piece.lowDepth); q[1] = frame(xr, y, piece.lowDepth); q[2] = frame(xr, y, d); q[3] = frame(xl, y, d);
+                    }
+                    e0 = uv(xl, y);
+                    e1 = uv(xr, y);
+                }
+                // Walls take the texture of the edge they stand on (stretched across the depth).
+                const double tw[4][2] = {{e0[0], e0[1]}, {e1[0], e1[1]}, {e1[0], e1[1]}, {e0[0], e0[1]}};
+                emit(q, tw);
+            }
+        }
+    }
+    return quads;
+}
+
 ObjExportStats exportObj(const Document& doc, const std::string& objPath) {
     if (doc.facades().empty()) throw InvalidStateError("nothing to export: the document has no façade");
     namespace fs = std::filesystem;
@@ -112,14 +180,9 @@ ObjExportStats exportObj(const Document& doc, const std::string& objPath) {
     ObjExportStats stats;
     for (std::size_t fi = 0; fi < doc.facades().size(); ++fi) {
         const Facade& f = doc.facades()[fi];
-        const Frame frame{f};
-        std::vector<Leaf> leaves;
-        double base = 0.0;
-        for (NodeId id : doc.tree().leaves(f.root)) {
-            leaves.push_back({doc.tree().shape(id).rect, doc.tree().effectiveDepth(id)});
-            base = std::min(base, leaves.back().depth);
-        }
-        stats.leaves += leaves.size();
+        std::size_t leafCount = 0;
+        const std::vector<TexturedQuad> quads = extrudeFacade(doc, fi, &leafCount);
+        stats.leaves += leafCount;
         m << "newmtl " << mtlName(fi) << "\nKd 1 1 1\nKa 0 0 0\nillum 1\n";
         if (!f.imagePath.empty()) {
             std::error_code ec;
@@ -127,50 +190,7 @@ ObjExportStats exportObj(const Document& doc, const std::string& objPath) {
             m << "map_Kd " << (ec ? f.imagePath : rel.generic_string()) << '\n';
         }
         o << "o " << (f.name.empty() ? mtlName(fi) : f.name) << "\nusemtl " << mtlName(fi) << '\n';
-        const double W = f.imageWidth;
-        const double H = f.imageHeight;
-        auto uv = [&](double x, double y) { return std::array<double, 2>{x / W, 1.0 - y / H}; };
-        for (std::size_t i = 0; i < leaves.size(); ++i) {
-            const Rect& r = leaves[i].r;
-            const double d = leaves[i].depth;
-            // Front face: corners bottom-left, bottom-right, top-right, top-left (counter-clockwise from +z).
-            const glm::dvec3 p[4] = {frame(r.x, r.bottom(), d), frame(r.right(), r.bottom(), d), frame(r.right(), r.y, d), frame(r.x, r.y, d)};
-            const auto t0 = uv(r.x, r.bottom()), t1 = uv(r.right(), r.bottom()), t2 = uv(r.right(), r.y), t3 = uv(r.x, r.y);
-            const double t[4][2] = {{t0[0], t0[1]}, {t1[0], t1[1]}, {t2[0], t2[1]}, {t3[0], t3[1]}};
-            w.quad(p, t);
-            // Side walls wherever the neighbour (or the border) is lower, facing outwards.
-            for (int side = 0; side < 4; ++side) {
-                for (const WallPiece& piece : exposedPieces(leaves, i, side, base)) {
-                    glm::dvec3 q[4];
-                    std::array<double, 2> e0, e1;
-                    if (side < 2) {
-                        const double x = side == 0 ? r.x : r.right();
-                        // Along y: piece.a0 (upper) .. piece.a1 (lower) in image rows.
-                        const double yTop = piece.a0, yBot = piece.a1;
-                        if (side == 0) {  // faces -x
-                            q[0] = frame(x, yBot, piece.lowDepth); q[1] = frame(x, yBot, d); q[2] = frame(x, yTop, d); q[3] = frame(x, yTop, piece.lowDepth);
-                        } else {          // faces +x
-                            q[0] = frame(x, yBot, d); q[1] = frame(x, yBot, piece.lowDepth); q[2] = frame(x, yTop, piece.lowDepth); q[3] = frame(x, yTop, d);
-                        }
-                        e0 = uv(x, yBot);
-                        e1 = uv(x, yTop);
-                    } else {
-                        const double y = side == 2 ? r.y : r.bottom();
-                        const double xl = piece.a0, xr = piece.a1;
-                        if (side == 2) {  // top, faces +y
-                            q[0] = frame(xl, y, d); q[1] = frame(xr, y, d); q[2] = frame(xr, y, piece.lowDepth); q[3] = frame(xl, y, piece.lowDepth);
-                        } else {          // bottom, faces -y
-                            q[0] = frame(xl, y, piece.lowDepth); q[1] = frame(xr, y, piece.lowDepth); q[2] = frame(xr, y, d); q[3] = frame(xl, y, d);
-                        }
-                        e0 = uv(xl, y);
-                        e1 = uv(xr, y);
-                    }
-                    // Walls take the texture of the edge they stand on (stretched across the depth).
-                    const double tw[4][2] = {{e0[0], e0[1]}, {e1[0], e1[1]}, {e1[0], e1[1]}, {e0[0], e0[1]}};
-                    w.quad(q, tw);
-                }
-            }
-        }
+        for (const TexturedQuad& q : quads) w.quad(q.p, q.uv);
     }
     stats.faces = w.faces();
     stats.vertices = w.vertices();

@@ -10,7 +10,11 @@
 
 #include "model/document.h"
 
+#include <glm/glm.hpp>
+
+#include <cstddef>
 #include <string>
+#include <vector>
 
 namespace fenestra {
 
@@ -19,6 +23,18 @@ struct ObjExportStats {
     std::size_t faces = 0;
     std::size_t vertices = 0;
 };
+
+/// One textured quad of the 2.5-D model: corners counter-clockwise as seen from the side it faces,
+/// in the OBJ frame above (metres); uv in [0,1] with v up (OpenGL/OBJ convention, v = 1 - y/H).
+struct TexturedQuad {
+    glm::dvec3 p[4];
+    double uv[4][2];
+};
+
+/// The 2.5-D extrusion of façade `facadeIndex`: per leaf a front quad at its effective depth,
+/// then its exposed side walls — the geometry exportObj writes, in the same order. `leafCount`
+/// (may be null) receives the number of leaves. Throws InvalidArgumentError for a bad index.
+std::vector<TexturedQuad> extrudeFacade(const Document& doc, std::size_t facadeIndex, std::size_t* leafCount = nullptr);
 
 /// Writes OUT.obj and OUT.mtl (beside it) atomically. Throws InvalidStateError for a document
 /// without façades, IoError when a file cannot be written.
