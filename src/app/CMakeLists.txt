@@ -1,0 +1,1 @@
+# The studio (issue 3): filled in by the next commit.
