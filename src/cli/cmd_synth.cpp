@@ -35,13 +35,17 @@ struct SynthArgs {
     double occlusion = -1.0;
     std::string glass;
     std::string scanner;
+    double profileYaw = 0.0;
+    bool crossed = false;
     bool json = false;
 };
 
 int runSynth(const SynthArgs& a) {
     using namespace fenestra::synth;
     const auto start = std::chrono::steady_clock::now();
-    const BuildingSpec spec = a.spec.empty() ? defaultBuilding() : loadBuildingSpec(a.spec);
+    BuildingSpec spec = a.spec.empty() ? defaultBuilding() : loadBuildingSpec(a.spec);
+    if (a.profileYaw != 0.0) spec.scanner.profileYawDeg = a.profileYaw;
+    if (a.crossed) spec.scanner.crossedProfiles = true;
 
     SynthSettings st;
     st.scan.targetPoints = a.angularStep > 0.0 ? 0 : a.points;
@@ -117,6 +121,10 @@ RunFunction setup(CLI::App& sub) {
         ->check(CLI::IsMember({"open", "pane"}));
     sub.add_option("--scanner", a->scanner, "mobile | stations (default: the spec's)")
         ->check(CLI::IsMember({"mobile", "stations"}));
+    sub.add_option("--profile-yaw", a->profileYaw, "Mobile: turn the profile plane by DEG about the vertical")
+        ->check(CLI::Range(-75.0, 75.0));
+    sub.add_flag("--crossed-profiles", a->crossed,
+                 "Mobile: a second profiler at -profile-yaw, so both side walls are scanned");
     sub.add_flag("--json", a->json, "Print a JSON summary as the last line");
     return [a] { return runSynth(*a); };
 }

@@ -211,8 +211,9 @@ TEST(SynthScanner, OpenWindowsAreHolesAndPanesSitAtTheirDepth) {
 }
 
 TEST(SynthScanner, OccludedWallRegionsAreEmptyBehindOccluders) {
-    for (ScannerMode mode : {ScannerMode::Mobile, ScannerMode::Stations}) {
-        SCOPED_TRACE(toString(mode));
+    for (int config = 0; config < 3; ++config) {
+        const ScannerMode mode = config == 1 ? ScannerMode::Stations : ScannerMode::Mobile;
+        SCOPED_TRACE(config == 2 ? "mobile, crossed profiles" : toString(mode));
         SynthSettings st;
         st.scan = options(200000);
         st.scan.mode = mode;
@@ -222,6 +223,10 @@ TEST(SynthScanner, OccludedWallRegionsAreEmptyBehindOccluders) {
         // from all of them; one station gives crisp shadows.
         BuildingSpec spec = placedBuilding();
         spec.scanner.stationSpacing = 60.0;
+        if (config == 2) {
+            spec.scanner.profileYawDeg = 25.0;
+            spec.scanner.crossedProfiles = true;
+        }
         const SynthOutput occluded = synthesize(spec, st);
         st.occluders = OccluderPreset::None;
         const SynthOutput clear = synthesize(spec, st);
@@ -273,6 +278,35 @@ TEST(SynthScanner, OccludedWallRegionsAreEmptyBehindOccluders) {
         }
         EXPECT_EQ(blocked, 0u);
     }
+}
+
+TEST(SynthScanner, CrossedProfilesSeeTheSideWalls) {
+    BuildingSpec spec = placedBuilding();
+    spec.scanner.profileYawDeg = 35.0;
+    spec.scanner.crossedProfiles = true;
+    spec.scanner.extend = 20.0;  // the oblique profiles reach the side walls from beyond the corners
+    SynthSettings st;
+    st.scan = options(150000);
+    st.occluders = OccluderPreset::Paper;
+    const SynthOutput out = synthesize(spec, st);
+    std::map<int, std::size_t> perWall;
+    for (std::size_t i = 0; i < out.scan.cloud.size(); ++i)
+        if (cls(out.scan.cloud, i) == 0) ++perWall[wallOf(out.scan.cloud, i)];
+    EXPECT_GT(perWall[1], 1000u);
+    EXPECT_GT(perWall[3], 1000u);
+    EXPECT_EQ(perWall[2], 0u);
+    EXPECT_GT(out.occlusion[1].scannableFraction(), 0.3);
+    EXPECT_GT(out.occlusion[3].scannableFraction(), 0.3);
+    EXPECT_EQ(out.occlusion[2].scannableFraction(), 0.0);
+    std::map<int, std::size_t> perClass;
+    std::size_t reveals = 0, panes = 0;
+    EXPECT_EQ(checkOnSurfaces(out.spec, out.scan, GlassMode::Open, perClass, reveals, panes), 0u);
+    // Without the crossed profiler the default perpendicular profiles see neither side wall.
+    st.scan.keepRayOrigins = false;
+    const SynthOutput plain = synthesize(placedBuilding(), st);
+    EXPECT_EQ(plain.occlusion[1].scannableFraction(), 0.0);
+    EXPECT_EQ(plain.scan.cloud.scalar("wall")->values.end(),
+              std::find(plain.scan.cloud.scalar("wall")->values.begin(), plain.scan.cloud.scalar("wall")->values.end(), 1.0f));
 }
 
 TEST(SynthScanner, HeavyAndCustomOcclusionTargets) {

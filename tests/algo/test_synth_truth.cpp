@@ -152,7 +152,9 @@ TEST(SynthTruth, BundledSampleIsReproduced) {
     const std::filesystem::path dir = std::filesystem::path(FENESTRA_SOURCE_DIR) / "assets" / "scans";
     ASSERT_TRUE(std::filesystem::exists(dir / "truth.json")) << "assets/scans/truth.json is missing";
     const SynthOutput out = synthesize(defaultBuilding(), sampleSettings());
-    EXPECT_EQ(out.truthJson, readFile((dir / "truth.json").string()));
+    const char* regenerate =
+        "regenerate: fenestra-cli synth --out-dir assets/scans --points 50000 --sigma 0.02 --seed 1 --occluders paper";
+    EXPECT_TRUE(out.truthJson == readFile((dir / "truth.json").string())) << "assets/scans/truth.json differs; " << regenerate;
 
     const std::filesystem::path tmp = std::filesystem::temp_directory_path() / "fenestra_synth_sample";
     std::filesystem::create_directories(tmp);
@@ -160,8 +162,9 @@ TEST(SynthTruth, BundledSampleIsReproduced) {
     writeMesh((tmp / "coarse.obj").string(), out.coarse);
     const std::string ply = readFile((dir / "scan.ply").string());
     EXPECT_LT(ply.size(), 2u * 1024u * 1024u);
-    EXPECT_TRUE(readFile((tmp / "scan.ply").string()) == ply) << "assets/scans/scan.ply differs from regeneration";
-    EXPECT_EQ(readFile((tmp / "coarse.obj").string()), readFile((dir / "coarse.obj").string()));
+    EXPECT_TRUE(readFile((tmp / "scan.ply").string()) == ply) << "assets/scans/scan.ply differs; " << regenerate;
+    EXPECT_TRUE(readFile((tmp / "coarse.obj").string()) == readFile((dir / "coarse.obj").string()))
+        << "assets/scans/coarse.obj differs; " << regenerate;
 
     // And the committed cloud reads back with its labels.
     const PointCloud cloud = readPointCloud((dir / "scan.ply").string());

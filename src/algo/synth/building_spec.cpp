@@ -184,7 +184,8 @@ public:
 
     ScannerSpec scanner(const json& j, const std::string& field) const {
         requireObject(j, field, {"mode", "distance", "height", "extend", "stationSpacing", "rangeMax",
-                                 "elevationMinDeg", "elevationMaxDeg", "maxIncidenceDeg"});
+                                 "elevationMinDeg", "elevationMaxDeg", "maxIncidenceDeg", "profileYawDeg",
+                                 "crossedProfiles"});
         ScannerSpec s;
         const std::string mode = string(j, field, "mode", "mobile");
         if (mode == "mobile") s.mode = ScannerMode::Mobile;
@@ -198,6 +199,11 @@ public:
         s.elevationMinDeg = number(j, field, "elevationMinDeg", s.elevationMinDeg);
         s.elevationMaxDeg = number(j, field, "elevationMaxDeg", s.elevationMaxDeg);
         s.maxIncidenceDeg = number(j, field, "maxIncidenceDeg", s.maxIncidenceDeg);
+        s.profileYawDeg = number(j, field, "profileYawDeg", s.profileYawDeg);
+        if (auto it = j.find("crossedProfiles"); it != j.end()) {
+            if (!it->is_boolean()) typeError(join(field, "crossedProfiles"), "true or false");
+            s.crossedProfiles = it->get<bool>();
+        }
         return s;
     }
 
@@ -458,6 +464,7 @@ void validate(const BuildingSpec& spec, const std::string& source) {
     if (!(s.elevationMinDeg >= -90.0 && s.elevationMinDeg < s.elevationMaxDeg && s.elevationMaxDeg <= 90.0))
         fail("scanner.elevationMinDeg/elevationMaxDeg", "need -90 <= min < max <= 90");
     if (!(s.maxIncidenceDeg > 0.0 && s.maxIncidenceDeg <= 90.0)) fail("scanner.maxIncidenceDeg", "must be in (0, 90]");
+    if (!(std::abs(s.profileYawDeg) <= 75.0)) fail("scanner.profileYawDeg", "must be within -75 … 75 degrees");
 }
 
 BuildingSpec buildingSpecFromJson(const std::string& jsonText, const std::string& source) {
@@ -539,7 +546,9 @@ std::string buildingSpecToJson(const BuildingSpec& spec) {
                     {"rangeMax", s.rangeMax},
                     {"elevationMinDeg", s.elevationMinDeg},
                     {"elevationMaxDeg", s.elevationMaxDeg},
-                    {"maxIncidenceDeg", s.maxIncidenceDeg}};
+                    {"maxIncidenceDeg", s.maxIncidenceDeg},
+                    {"profileYawDeg", s.profileYawDeg},
+                    {"crossedProfiles", s.crossedProfiles}};
     return j.dump(2) + "\n";
 }
 

@@ -93,6 +93,12 @@ struct ScannerSpec {
     double elevationMinDeg = -25.0;  // profile / station elevation field of view (0 = horizontal)
     double elevationMaxDeg = 85.0;
     double maxIncidenceDeg = 86.0;   // grazing rays beyond this incidence give no return
+    /// Mobile: the profile plane turned about the vertical by this angle (positive: looking ahead
+    /// towards +x). 0 = perpendicular to the street, which leaves the side walls unscanned.
+    double profileYawDeg = 0.0;
+    /// Mobile: two profilers, at +profileYawDeg and −profileYawDeg (as on many mapping vans), so both
+    /// side walls are seen obliquely.
+    bool crossedProfiles = false;
 };
 
 struct BuildingSpec {

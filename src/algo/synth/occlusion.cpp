@@ -88,6 +88,8 @@ OcclusionMask computeOcclusion(const BuildingSpec& spec, int wall, ScannerMode m
     m.cells.assign(static_cast<std::size_t>(m.cols * m.rows), OcclusionCell::Unscanned);
     const ScanPattern stations = mode == ScannerMode::Stations ? makeScanPattern(spec, mode, 1.0) : ScanPattern{};
     const double x0 = -sc.extend, x1 = spec.width + sc.extend;
+    std::vector<double> yaws{sc.profileYawDeg * kDeg};
+    if (sc.crossedProfiles) yaws.push_back(-sc.profileYawDeg * kDeg);
     for (int r = 0; r < m.rows; ++r)
         for (int col = 0; col < m.cols; ++col) {
             const double u = std::min((col + 0.5) * cellSize, 0.5 * (col * cellSize + f.width));
@@ -95,9 +97,14 @@ OcclusionMask computeOcclusion(const BuildingSpec& spec, int wall, ScannerMode m
             const glm::dvec3 c = f.toFrame(u, v, 0.0);
             int seen = 0, blocked = 0;
             if (mode == ScannerMode::Mobile) {
-                // The profile through c is the one at x = c.x; it looks along +y only.
-                const glm::dvec3 P{c.x, -sc.distance, sc.height};
-                if (c.x >= x0 && c.x <= x1 && c.y > P.y && reachable(sc, P, c, f.normal, sc.elevationMaxDeg * kDeg)) {
+                // For each profiler, the one path position whose profile plane contains c: the plane
+                // through P = (s, −distance) spanned by z and (sin yaw, cos yaw, 0).
+                for (double yaw : yaws) {
+                    const double s = c.x - (c.y + sc.distance) * std::tan(yaw);
+                    const glm::dvec3 P{s, -sc.distance, sc.height};
+                    if (s < x0 || s > x1) continue;
+                    if ((c.x - P.x) * std::sin(yaw) + (c.y - P.y) * std::cos(yaw) <= 0.0) continue;  // behind
+                    if (!reachable(sc, P, c, f.normal, sc.elevationMaxDeg * kDeg)) continue;
                     ++seen;
                     if (scene.occludersBlock(P, c)) ++blocked;
                 }

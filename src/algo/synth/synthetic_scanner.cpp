@@ -56,7 +56,8 @@ public:
 
     double estimateRays(const ScanPattern& p) const {
         const double nEl = std::floor((p.elevationMax - p.elevationMin) / p.angularStepRad) + 1.0;
-        if (p.mode == ScannerMode::Mobile) return nEl * static_cast<double>(p.positions.size());
+        if (p.mode == ScannerMode::Mobile)
+            return nEl * static_cast<double>(p.positions.size() * p.profileYaws.size());
         double total = 0.0;
         for (std::size_t s = 0; s < p.positions.size(); ++s)
             total += nEl * (std::floor((p.azimuthMax[s] - p.azimuthMin[s]) / p.angularStepRad) + 1.0);
@@ -86,8 +87,13 @@ public:
             const glm::dvec3 P = p.positions[s];
             m_origin = m_place.toScan(P);
             if (p.mode == ScannerMode::Mobile) {
-                for (int j = 0; j < nEl; ++j)
-                    shoot(P, {0.0, cosEl[static_cast<std::size_t>(j)], sinEl[static_cast<std::size_t>(j)]});
+                for (double yaw : p.profileYaws) {
+                    const double sy = std::sin(yaw), cy = std::cos(yaw);
+                    for (int j = 0; j < nEl; ++j) {
+                        const double ce = cosEl[static_cast<std::size_t>(j)];
+                        shoot(P, {sy * ce, cy * ce, sinEl[static_cast<std::size_t>(j)]});
+                    }
+                }
             } else {
                 const int nAz = static_cast<int>(std::floor((p.azimuthMax[s] - p.azimuthMin[s]) / step)) + 1;
                 for (int i = 0; i < nAz; ++i) {
@@ -164,6 +170,8 @@ ScanPattern makeScanPattern(const BuildingSpec& spec, ScannerMode mode, double a
     p.elevationMax = sc.elevationMaxDeg * kDeg;
     const double x0 = -sc.extend, x1 = spec.width + sc.extend;
     if (mode == ScannerMode::Mobile) {
+        p.profileYaws = {sc.profileYawDeg * kDeg};
+        if (sc.crossedProfiles) p.profileYaws.push_back(-sc.profileYawDeg * kDeg);
         p.spacing = p.angularStepRad * sc.distance;
         const auto n = static_cast<std::size_t>(std::floor((x1 - x0) / p.spacing)) + 1;
         if (static_cast<double>(n) > kMaxRays)

@@ -3,8 +3,9 @@
 //
 // Casts rays in a regular angular pattern from a scanner path in front of wall 0 (building_spec.h,
 // ScannerSpec) into the analytic scene (synth_geometry.h) and keeps the first surface each ray hits:
-// - Mobile: a vertical profile perpendicular to the street every `spacing` metres along the path,
-//   rays every `angularStepDeg` between the elevation limits, looking towards the building (+y).
+// - Mobile: a vertical profile every `spacing` metres along the path (perpendicular to the street, or
+//   turned by ±profileYawDeg), rays every `angularStepDeg` between the elevation limits, looking
+//   towards the building (+y).
 // - Stations: static stations every stationSpacing metres; each casts an azimuth × elevation grid
 //   with step `angularStepDeg` covering the building footprint.
 // A hit becomes a point when it is within rangeMax and at an incidence below maxIncidenceDeg, and then
@@ -72,6 +73,7 @@ struct ScanPattern {
     // Stations: azimuth range per station (radians, from +x, counter-clockwise)
     std::vector<double> azimuthMin, azimuthMax;
     double elevationMin = 0.0, elevationMax = 0.0;  // radians; Stations: per pattern upper bound
+    std::vector<double> profileYaws;                // Mobile: radians, one profile per entry and position
 };
 
 /// `angularStepDeg` > 0. Mobile profile spacing = step (rad) · scanner.distance, so profiles on wall
