@@ -10,3 +10,6 @@ fenestra_embed_shaders(fenestra_render ${PROJECT_SOURCE_DIR}/shaders)
 target_link_libraries(fenestra_render
   PUBLIC fenestra_algo fenestra_model PkgConfig::EPOXY glfw)
 fenestra_target_warnings(fenestra_render)
+# Embree picking (embree_picking.cpp); Embree stays private to the render layer.
+find_package(embree 3 REQUIRED)
+target_link_libraries(fenestra_render PRIVATE embree)
