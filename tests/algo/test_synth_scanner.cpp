@@ -382,6 +382,8 @@ TEST(SynthScanner, FixedAngularStepAndBadOptions) {
     EXPECT_GT(r.cloud.size(), 1000u);
     o.angularStepDeg = 0.0;
     EXPECT_THROW(scanBuilding(defaultBuilding(), o), InvalidArgumentError);
+    o.angularStepDeg = 1e-4;  // 10^12 rays: refused before any memory is reserved
+    EXPECT_THROW(scanBuilding(defaultBuilding(), o), InvalidArgumentError);
     o.angularStepDeg = 0.5;
     o.sigma = -1.0;
     EXPECT_THROW(scanBuilding(defaultBuilding(), o), InvalidArgumentError);

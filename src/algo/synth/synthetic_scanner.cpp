@@ -64,12 +64,16 @@ public:
         return total;
     }
 
-    /// Casts the whole pattern. With `out` null only counts the points.
-    std::size_t run(const ScanPattern& p, ScanResult* out) {
+    void checkRays(const ScanPattern& p) const {
         const double est = estimateRays(p);
         if (est > kMaxRays)
             throw InvalidArgumentError("synthetic scan: an angular step of " + fmt(p.angularStepRad / kDeg) +
                                        " degrees would cast " + fmt(est) + " rays (limit " + fmt(kMaxRays) + ")");
+    }
+
+    /// Casts the whole pattern. With `out` null only counts the points.
+    std::size_t run(const ScanPattern& p, ScanResult* out) {
+        checkRays(p);
         const ScannerSpec& sc = m_spec.scanner;
         m_cosMaxIncidence = std::cos(sc.maxIncidenceDeg * kDeg);
         m_out = out;
@@ -238,6 +242,7 @@ ScanResult scanBuilding(const BuildingSpec& spec, const ScanOptions& options) {
     }
 
     const ScanPattern pattern = makeScanPattern(spec, mode, step);
+    scanner.checkRays(pattern);  // before reserving memory for its points
     ScanResult result;
     result.mode = mode;
     result.glass = glass;
