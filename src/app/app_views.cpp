@@ -1,0 +1,15 @@
+// The one place where the studio's views, panels and file openers are listed. Add a line per
+// view; the first view is the primary (left) one, the others can be shown on the right.
+#include "app/facade_view.h"
+#include "app/preview_view.h"
+#include "app/view.h"
+
+namespace fenestra {
+
+void registerStudioViews(StudioExtensions& ext) {
+    ext.views.push_back([](Studio& s) { return std::make_unique<FacadeView>(s); });
+    ext.views.push_back([](Studio& s) { return std::make_unique<PreviewView>(s); });
+    // Further views (the scan viewer of issue 4) register here, one line each.
+}
+
+}  // namespace fenestra

@@ -1,0 +1,210 @@
+#pragma once
+// The studio: one editing Session, the action registry that every edit goes through (menus,
+// shortcuts, command palette, scripts, tests), the views of the central area and the ImGui panels
+// around them, files (open, save, recent, drop, autosave + crash recovery) and the log.
+//
+// Frame order (Dear ImGui's): poll/wait events → ImGui NewFrame → buildUi() (panels, then view
+// input when !io.WantCaptureMouse / !io.WantCaptureKeyboard) → ImGui::Render → renderViews() →
+// ImGui_ImplOpenGL3_RenderDrawData → swap. runWindow() does this for a visible window and redraws
+// only when an event arrived or something changed; renderOffscreen() does it into an FBO for
+// --screenshot, tests and benchmarks.
+
+#include "algo/algo_actions.h"
+#include "app/view.h"
+#include "render/engine.h"
+
+#include <deque>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace fenestra {
+
+enum class Tool { Select, SplitH, SplitV, RemoveLine, Polygon, Rectify };
+const char* toolName(Tool t);
+
+/// Fixed layout of the window: menu bar, tool bar, left and right panel columns, status bar, and
+/// the central area split between the primary and the optional secondary view.
+struct StudioLayout {
+    render::ViewRect toolbar, left, right, status, central, primary, secondary;
+    static constexpr int kMenuHeight = 22;
+    static constexpr int kToolbarHeight = 64;
+    static constexpr int kLeftWidth = 270;
+    static constexpr int kRightWidth = 300;
+    static constexpr int kStatusHeight = 26;
+    static StudioLayout compute(int windowWidth, int windowHeight, bool secondary);
+};
+
+struct StudioOptions {
+    bool enableAutosave = true;       // off for scripts/screenshots/tests
+    bool offerRecovery = true;
+    double autosaveSeconds = 60.0;
+    std::string stateDir;             // empty: $XDG_STATE_HOME/fenestra or ~/.local/state/fenestra
+};
+
+struct LogEntry {
+    enum Level { Info, Error } level = Info;
+    std::string text;
+};
+
+struct AutoSplitSettings {
+    SplitDirection direction = SplitDirection::Horizontal;
+    int k = 2;
+    float lambda = -1.0f;  // < 0: the mode's default
+    int mode = 0;          // 0 paper, 1 improved
+};
+
+class Studio {
+public:
+    explicit Studio(StudioOptions options = {});
+    ~Studio();
+
+    Session& session() { return m_session; }
+    const Session& session() const { return m_session; }
+    const ActionRegistry& actions() const { return m_actions; }
+    std::shared_ptr<ImageCache> images() const { return m_images; }
+
+    /// Runs a registry action; an error is logged (and shown in the status bar), never thrown.
+    /// Returns whether it succeeded.
+    bool runAction(const std::string& id, const ActionArgs& args = {});
+    /// Parses one script line ("split 0 dir=h at=120") and runs it like runAction.
+    bool runLine(const std::string& line);
+    /// Runs a script file; throws what runScript throws (used by --script, which must fail loudly).
+    void runScriptFile(const std::string& path);
+    /// What a menu entry, shortcut or palette click does: runs the action with the arguments the
+    /// UI supplies (tool-bar parameters for autosplit), or asks for a missing path/name first.
+    void invoke(const std::string& id);
+
+    /// Opens an image, a project, or anything a registered opener accepts. Errors are logged.
+    bool openFile(const std::string& path);
+
+    void log(LogEntry::Level level, std::string text);
+    const std::deque<LogEntry>& logEntries() const { return m_log; }
+
+    // ---- view state shared by views and panels ----
+    Tool tool() const { return m_tool; }
+    void setTool(Tool t);
+    AutoSplitSettings& autoSplit() { return m_autoSplit; }
+    int fillMode() const { return m_fillMode; }  // render::FillMode as int
+    void setFillMode(int m) { m_fillMode = m; requestRedraw(); }
+    View* view(const std::string& name);
+    std::vector<std::unique_ptr<View>>& views() { return m_views; }
+    void setSecondaryView(int index) { m_secondary = index; requestRedraw(); }
+    int secondaryView() const { return m_secondary; }
+    void requestRedraw(int frames = 2) { m_redrawFrames = std::max(m_redrawFrames, frames); }
+    void requestQuit();
+    bool quitRequested() const { return m_quit; }
+    void openPalette() { m_paletteOpen = true; m_paletteFocus = true; }
+    void toggleHelp() { m_helpOpen = !m_helpOpen; }
+    void togglePreview();
+    std::string statusLine() const;
+
+    // ---- window / offscreen ----
+    /// Creates the GL context (visible or hidden), ImGui and the views. Throws InvalidStateError.
+    void initGraphics(int width, int height, bool visible);
+    /// The interactive loop; returns when the user quits (after the unsaved-changes prompt).
+    void runWindow();
+    /// Renders `frames` full frames (UI + views) into an offscreen target of the window size and
+    /// returns the last one. Throws InvalidStateError without graphics.
+    ImageRgb8 renderOffscreen(int frames = 3);
+    /// One ImGui pass (NewFrame … Render) without drawing; what the benchmark times.
+    void uiPass();
+    /// Only the views (no ImGui) into the current framebuffer.
+    void renderViews(int fbWidth, int fbHeight);
+    StudioLayout layout() const;
+    /// Where the next Ctrl+S saves when the project has no file yet (fenestra --save-path).
+    void setDefaultSavePath(std::string p) { m_defaultSavePath = std::move(p); }
+
+    // ---- files ----
+    const std::vector<std::string>& recentFiles() const { return m_recent; }
+    std::string stateDir() const;
+    std::string recoveryPath() const;
+    /// Writes the recovery file now if the document changed since the last autosave.
+    void autosaveNow();
+    /// True when a recovery file from a session that did not end cleanly exists.
+    bool recoveryAvailable() const;
+    bool recoverLastSession();
+    void discardRecovery();
+
+private:
+    void buildUi();
+    void menuBar();
+    void toolbarWindow(const StudioLayout& l);
+    void leftPanels(const StudioLayout& l);
+    void rightPanels(const StudioLayout& l);
+    void statusBar(const StudioLayout& l);
+    void popups();
+    void shapeTreeNode(NodeId id);
+    void groupsPanel();
+    void attributesPanel();
+    void historyPanel();
+    void logPanel();
+    void helpWindow();
+    void paletteWindow();
+    void handleShortcuts();
+    void dispatchViewInput(const StudioLayout& l);
+    void addRecent(const std::string& path);
+    void loadRecent();
+    void maybeAutosave();
+
+    StudioOptions m_options;
+    std::shared_ptr<ImageCache> m_images;
+    ActionRegistry m_actions;
+    Session m_session;
+    StudioExtensions m_extensions;
+    std::deque<LogEntry> m_log;
+    std::string m_status;
+
+    std::unique_ptr<render::GlContext> m_context;
+    std::unique_ptr<render::RenderTarget> m_offscreen;
+    bool m_imguiReady = false;
+    std::vector<std::unique_ptr<View>> m_views;
+    std::vector<std::unique_ptr<Panel>> m_panels;
+    int m_secondary = -1;
+    int m_activeView = -1;  // view that owns the current mouse drag
+
+    Tool m_tool = Tool::Select;
+    AutoSplitSettings m_autoSplit;
+    int m_fillMode = 0;
+    int m_redrawFrames = 2;
+    bool m_quit = false;
+    bool m_quitPrompt = false;
+    bool m_paletteOpen = false;
+    bool m_paletteFocus = false;
+    bool m_helpOpen = false;
+    bool m_recoveryPrompt = false;
+    std::string m_paletteFilter;
+
+    // A pending action that needs a path or name from the user (the prompt popup).
+    struct Prompt {
+        std::string actionId;
+        std::string label;     // "Project path", "Group name" …
+        std::string key;       // named argument, or "" for the first positional word
+        std::string value;
+        bool open = false;
+        bool focus = false;
+    } m_prompt;
+
+    std::vector<std::string> m_recent;
+    std::string m_defaultSavePath;
+    double m_lastAutosave = 0.0;
+    std::uint64_t m_autosavedRevision = 0;
+    std::uint64_t m_lastRevision = ~0ull;
+
+    // Attribute editor buffers (Attributes panel).
+    float m_editDepth = 0.0f;
+    int m_editMaterial = 0;
+    int m_editClass = 0;
+    std::string m_groupName;
+    std::string m_renameBuffer;
+    GroupId m_renaming = kNoGroup;
+
+    friend class StudioTestAccess;
+};
+
+/// Adds the studio's own actions (tools, view, palette, help, save-as, quit, screenshot) to its
+/// registry (studio_actions.cpp).
+void registerStudioActions(ActionRegistry& registry, Studio& studio);
+
+}  // namespace fenestra
