@@ -68,6 +68,14 @@ MappedFile::~MappedFile() {
     if (m_map) ::munmap(m_map, m_size);
 }
 
+void adviseHugePages(const void* p, std::size_t bytes) {
+    constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
+    const auto b = reinterpret_cast<std::uintptr_t>(p);
+    const std::uintptr_t a = (b + kHuge - 1) & ~(kHuge - 1);
+    const std::uintptr_t e = (b + bytes) & ~(kHuge - 1);
+    if (e > a) ::madvise(reinterpret_cast<void*>(a), e - a, MADV_HUGEPAGE);
+}
+
 Role roleOfName(std::string_view name) {
     std::string n(name);
     std::transform(n.begin(), n.end(), n.begin(), [](unsigned char c) { return std::tolower(c); });

@@ -86,6 +86,28 @@ inline T byteSwap(T v) {
     return v;
 }
 
+/// Asks the kernel for transparent huge pages on [p, p+bytes) (2 MiB aligned interior). Fresh
+/// anonymous memory is otherwise faulted in 4 KiB at a time, which on virtual machines costs more
+/// than decoding the points (measured 2 s vs 0.06 s for 200 MB). Harmless where THP is off.
+void adviseHugePages(const void* p, std::size_t bytes);
+
+/// v.resize(n, value) with the new storage advised for huge pages before it is first touched.
+template <class T>
+void resizeHuge(std::vector<T>& v, std::size_t n, const T& value = T()) {
+    if (n * sizeof(T) >= (std::size_t{4} << 20) && v.capacity() < n) {
+        v.reserve(n);
+        adviseHugePages(v.data(), n * sizeof(T));
+    }
+    v.resize(n, value);
+}
+
+template <class T>
+void reserveHuge(std::vector<T>& v, std::size_t n) {
+    if (v.capacity() >= n) return;
+    v.reserve(n);
+    if (n * sizeof(T) >= (std::size_t{4} << 20)) adviseHugePages(v.data(), n * sizeof(T));
+}
+
 /// Removes the points whose `keep` flag is 0 from every attribute array of a cloud.
 template <class Cloud>
 void compactCloud(Cloud& cloud, const std::vector<std::uint8_t>& keep) {
@@ -163,11 +185,11 @@ public:
     }
 
     void reserve(std::size_t n) {
-        m_cloud.positions.reserve(n);
-        if (m_hasNormals) m_cloud.normals.reserve(n);
-        if (m_hasColors) m_cloud.colors.reserve(n);
-        if (m_hasIntensity) m_cloud.intensity.reserve(n);
-        for (auto& s : m_cloud.scalars) s.values.reserve(n);
+        reserveHuge(m_cloud.positions, n);
+        if (m_hasNormals) reserveHuge(m_cloud.normals, n);
+        if (m_hasColors) reserveHuge(m_cloud.colors, n);
+        if (m_hasIntensity) reserveHuge(m_cloud.intensity, n);
+        for (auto& s : m_cloud.scalars) reserveHuge(s.values, n);
     }
 
     void add(const double* v) {

@@ -189,11 +189,12 @@ PointCloud readLasPoints(const std::string& path, PointCloudFileInfo& info) {
     // Integer coordinates: world = X*scale + offset, so position = X*scale + (offset - origin) in double.
     const glm::dvec3 shift = offset - cloud.origin;
 
-    cloud.positions.resize(n);
-    cloud.intensity.resize(n);
+    resizeHuge(cloud.positions, n);
+    resizeHuge(cloud.intensity, n);
     std::vector<std::string> props{"x", "y", "z", "intensity", "return_number", "number_of_returns", "classification"};
     auto addScalar = [&](const std::string& name) {
-        cloud.scalars.push_back({name, std::vector<float>(n)});
+        cloud.scalars.push_back({name, {}});
+        resizeHuge(cloud.scalars.back().values, n);
         return cloud.scalars.size() - 1;
     };
     const std::size_t sRet = addScalar("return_number"), sNum = addScalar("number_of_returns"), sCls = addScalar("classification");
@@ -214,30 +215,26 @@ PointCloud readLasPoints(const std::string& path, PointCloudFileInfo& info) {
                                              static_cast<int>(k) == normalDim[2]);
         if (!isNormal) extraSlot[k] = addScalar(extras[k].name);
     }
-    if (hasNormals) cloud.normals.resize(n);
+    if (hasNormals) resizeHuge(cloud.normals, n);
 
-    // 16-bit colours: most writers scale 8-bit colours to 0..65535, some store 0..255 as is.
-    int colorShift = 0;
-    if (hasRgb) {
-        std::uint16_t maxc = 0;
-        for (std::size_t i = 0; i < n; ++i) {
-            const char* r = pts + i * recordLength + rgbOff;
-            maxc = std::max({maxc, loadRaw<std::uint16_t>(r), loadRaw<std::uint16_t>(r + 2), loadRaw<std::uint16_t>(r + 4)});
-        }
-        colorShift = maxc > 255 ? 8 : 0;
-        cloud.colors.resize(n);
-    }
+    // 16-bit colours: most writers scale 8-bit colours to 0..65535 (kept as the high byte), some
+    // store 0..255 as is; the maximum, tracked during the main pass, tells which (rare case: redo).
+    if (hasRgb) resizeHuge(cloud.colors, n);
+    std::uint16_t maxColor = 0;
 
     float* ret = cloud.scalars[sRet].values.data();
     float* num = cloud.scalars[sNum].values.data();
     float* cls = cloud.scalars[sCls].values.data();
     float* gps = hasGps ? cloud.scalars[sGps].values.data() : nullptr;
+    glm::vec3* outPos = cloud.positions.data();
+    float* inten = cloud.intensity.data();
+    glm::u8vec3* col = hasRgb ? cloud.colors.data() : nullptr;
     for (std::size_t i = 0; i < n; ++i) {
         const char* r = pts + i * recordLength;
-        cloud.positions[i] = glm::vec3(static_cast<float>(loadRaw<std::int32_t>(r) * scale.x + shift.x),
-                                       static_cast<float>(loadRaw<std::int32_t>(r + 4) * scale.y + shift.y),
-                                       static_cast<float>(loadRaw<std::int32_t>(r + 8) * scale.z + shift.z));
-        cloud.intensity[i] = loadRaw<std::uint16_t>(r + 12);
+        outPos[i] = glm::vec3(static_cast<float>(loadRaw<std::int32_t>(r) * scale.x + shift.x),
+                           static_cast<float>(loadRaw<std::int32_t>(r + 4) * scale.y + shift.y),
+                           static_cast<float>(loadRaw<std::int32_t>(r + 8) * scale.z + shift.z));
+        inten[i] = loadRaw<std::uint16_t>(r + 12);
         const std::uint8_t flags = static_cast<std::uint8_t>(r[14]);
         if (legacy) {
             ret[i] = flags & 7;
@@ -249,13 +246,18 @@ PointCloud readLasPoints(const std::string& path, PointCloudFileInfo& info) {
             cls[i] = static_cast<std::uint8_t>(r[16]);
         }
         if (gps) gps[i] = static_cast<float>(loadRaw<double>(r + gpsOff));
+        if (col) {
+            const std::uint16_t cr = loadRaw<std::uint16_t>(r + rgbOff), cg = loadRaw<std::uint16_t>(r + rgbOff + 2),
+                                cb = loadRaw<std::uint16_t>(r + rgbOff + 4);
+            maxColor = std::max({maxColor, cr, cg, cb});
+            col[i] = glm::u8vec3(static_cast<std::uint8_t>(cr >> 8), static_cast<std::uint8_t>(cg >> 8), static_cast<std::uint8_t>(cb >> 8));
+        }
     }
-    if (hasRgb)
+    if (col && maxColor <= 255)
         for (std::size_t i = 0; i < n; ++i) {
             const char* c = pts + i * recordLength + rgbOff;
-            cloud.colors[i] = glm::u8vec3(static_cast<std::uint8_t>(loadRaw<std::uint16_t>(c) >> colorShift),
-                                          static_cast<std::uint8_t>(loadRaw<std::uint16_t>(c + 2) >> colorShift),
-                                          static_cast<std::uint8_t>(loadRaw<std::uint16_t>(c + 4) >> colorShift));
+            col[i] = glm::u8vec3(static_cast<std::uint8_t>(loadRaw<std::uint16_t>(c)), static_cast<std::uint8_t>(loadRaw<std::uint16_t>(c + 2)),
+                                 static_cast<std::uint8_t>(loadRaw<std::uint16_t>(c + 4)));
         }
     if (hasNir) {
         float* nir = cloud.scalars[sNir].values.data();

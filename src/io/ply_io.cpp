@@ -355,7 +355,8 @@ PointCloud readBinaryVertices(const std::string& path, std::string_view data, st
         if (r == Role::Scalar || seen[int(r)]) {
             r = Role::Scalar;
             scalar = static_cast<int>(cloud.scalars.size());
-            cloud.scalars.push_back({p.name, std::vector<float>(n)});
+            cloud.scalars.push_back({p.name, {}});
+            resizeHuge(cloud.scalars.back().values, n);
         }
         seen[int(r)] = true;
         if (r == Role::R) colorScale = colorScaleOf(p.type);
@@ -365,19 +366,29 @@ PointCloud readBinaryVertices(const std::string& path, std::string_view data, st
     const bool normals = seen[int(Role::NX)] || seen[int(Role::NY)] || seen[int(Role::NZ)];
     const bool colors = seen[int(Role::R)] || seen[int(Role::G)] || seen[int(Role::B)];
     const bool intensity = seen[int(Role::Intensity)];
-    cloud.positions.resize(n);
-    if (normals) cloud.normals.resize(n, glm::vec3(0.0f));
-    if (colors) cloud.colors.resize(n, glm::u8vec3(0));
-    if (intensity) cloud.intensity.resize(n);
+    resizeHuge(cloud.positions, n);
+    if (normals) resizeHuge(cloud.normals, n, glm::vec3(0.0f));
+    if (colors) resizeHuge(cloud.colors, n, glm::u8vec3(0));
+    if (intensity) resizeHuge(cloud.intensity, n);
 
-    Slot sx{}, sy{}, sz{};
+    Slot sx{}, sy{}, sz{}, sr{}, sg{}, sb{};
     std::vector<Slot> others;
     for (const auto& s : slots) {
         if (s.role == Role::X) sx = s;
         else if (s.role == Role::Y) sy = s;
         else if (s.role == Role::Z) sz = s;
-        else others.push_back(s);
+        else if (s.role == Role::R) sr = s;
+        else if (s.role == Role::G) sg = s;
+        else if (s.role == Role::B) sb = s;
+        if (s.role != Role::X && s.role != Role::Y && s.role != Role::Z) others.push_back(s);
     }
+    // uchar red green blue (the usual case) are copied directly instead of through the slot loop.
+    const bool rgbBytes = seen[int(Role::R)] && seen[int(Role::G)] && seen[int(Role::B)] && sr.type == PlyType::UInt8 &&
+                          sg.type == PlyType::UInt8 && sb.type == PlyType::UInt8;
+    if (rgbBytes)
+        others.erase(std::remove_if(others.begin(), others.end(),
+                                    [](const Slot& s) { return s.role == Role::R || s.role == Role::G || s.role == Role::B; }),
+                     others.end());
     const char* base = data.data() + start;
     for (std::size_t i = 0; i < n; ++i) {
         const char* rec = base + i * stride;
@@ -402,6 +413,9 @@ PointCloud readBinaryVertices(const std::string& path, std::string_view data, st
             glm::vec3 p;
             bool finite = readXyz(rec, p);
             cloud.positions[i] = p;
+            if (rgbBytes)
+                cloud.colors[i] = glm::u8vec3(static_cast<std::uint8_t>(rec[sr.offset]), static_cast<std::uint8_t>(rec[sg.offset]),
+                                              static_cast<std::uint8_t>(rec[sb.offset]));
             if (!finite) {
                 if (keep.empty()) keep.assign(n, 1);
                 keep[i] = 0;
@@ -590,6 +604,20 @@ void put(std::string& out, T v) {
     std::memcpy(out.data() + old, &v, sizeof(T));
 }
 
+/// Appends fixed-size records into a buffer sized once (no per-value resize).
+class RecordWriter {
+public:
+    explicit RecordWriter(char* p) : m_p(p) {}
+    template <class T>
+    void put(T v) {
+        std::memcpy(m_p, &v, sizeof(T));
+        m_p += sizeof(T);
+    }
+
+private:
+    char* m_p;
+};
+
 std::string sanitizeName(const std::string& name) {
     std::string s = name.empty() ? std::string("scalar") : name;
     for (char& c : s)
@@ -614,31 +642,35 @@ void writePlyPoints(const std::string& path, const PointCloud& cloud) {
     std::size_t stride = (dbl ? 24 : 12) + (cloud.hasNormals() ? 12 : 0) + (cloud.hasColors() ? 3 : 0) +
                          (cloud.hasIntensity() ? 4 : 0) + 4 * cloud.scalars.size();
     std::string out;
-    out.reserve(head.size() + stride * n);
-    out = head;
+    const std::size_t total = head.size() + stride * n;
+    out.reserve(total);
+    adviseHugePages(out.data(), total);
+    out.resize(total);
+    std::memcpy(out.data(), head.data(), head.size());
+    RecordWriter w(out.data() + head.size());
     for (std::size_t i = 0; i < n; ++i) {
         if (dbl) {
-            const glm::dvec3 w = cloud.world(i);
-            put(out, w.x);
-            put(out, w.y);
-            put(out, w.z);
+            const glm::dvec3 p = cloud.world(i);
+            w.put(p.x);
+            w.put(p.y);
+            w.put(p.z);
         } else {
-            put(out, cloud.positions[i].x);
-            put(out, cloud.positions[i].y);
-            put(out, cloud.positions[i].z);
+            w.put(cloud.positions[i].x);
+            w.put(cloud.positions[i].y);
+            w.put(cloud.positions[i].z);
         }
         if (cloud.hasNormals()) {
-            put(out, cloud.normals[i].x);
-            put(out, cloud.normals[i].y);
-            put(out, cloud.normals[i].z);
+            w.put(cloud.normals[i].x);
+            w.put(cloud.normals[i].y);
+            w.put(cloud.normals[i].z);
         }
         if (cloud.hasColors()) {
-            put(out, cloud.colors[i].r);
-            put(out, cloud.colors[i].g);
-            put(out, cloud.colors[i].b);
+            w.put(cloud.colors[i].r);
+            w.put(cloud.colors[i].g);
+            w.put(cloud.colors[i].b);
         }
-        if (cloud.hasIntensity()) put(out, cloud.intensity[i]);
-        for (const auto& s : cloud.scalars) put(out, s.values[i]);
+        if (cloud.hasIntensity()) w.put(cloud.intensity[i]);
+        for (const auto& s : cloud.scalars) w.put(s.values[i]);
     }
     writeFileAtomically(path, out);
 }
