@@ -44,7 +44,12 @@ int run(const RunOptions& o) {
     std::cout << "ran " << lines.size() << " actions from " << o.script << ": " << doc.tree().size() << " shapes, "
               << doc.groups().size() << " groups; split-ops " << log.splitOps << ", selection-ops " << log.selectionOps
               << ", attribute-ops " << log.attributeOps << "\n";
-    std::cout << (save ? "saved " + o.project : std::string(o.dryRun ? "not saved (--dry-run)" : "no changes to save")) << "\n";
+    if (save)
+        std::cout << "saved " << o.project << "\n";
+    else if (o.dryRun)
+        std::cout << "not saved (--dry-run)\n";
+    else
+        std::cout << "nothing left unsaved" << (session.projectPath().empty() ? "" : " (" + session.projectPath() + ")") << "\n";
     if (o.json) {
         nlohmann::json j{{"actions", lines.size()},
                          {"shapes", doc.tree().size()},
