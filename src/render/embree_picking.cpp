@@ -33,19 +33,32 @@ PickRay rayThroughPixel(const PickCamera& camera, double px, double py) {
     return ray;
 }
 
+
+namespace {
+
+struct SceneGeometry {
+    std::uint64_t owner = 0;
+    PickKind kind = PickKind::None;
+    std::shared_ptr<const PointCloud> cloud;
+    std::shared_ptr<const Mesh> mesh;
+    std::vector<std::uint32_t> triangleFace;  // triangle -> polygon face
+    // Points: sphere centres (relative to the scene origin) in Morton order, their cloud indices,
+    // and cluster c = [clusterStart[c], clusterStart[c + 1]).
+    float radius = 0.0f;
+    std::vector<glm::vec3> centers;
+    std::vector<std::uint32_t> pointIndex;
+    std::vector<std::uint32_t> clusterStart;
+};
+
+}  // namespace
+
 struct PickingScene::Impl {
-    struct Geometry {
-        std::uint64_t owner = 0;
-        PickKind kind = PickKind::None;
-        std::shared_ptr<const PointCloud> cloud;
-        std::shared_ptr<const Mesh> mesh;
-        std::vector<std::uint32_t> triangleFace;  // triangle -> polygon face
-    };
     RTCDevice device = nullptr;
     RTCScene scene = nullptr;
     glm::dvec3 origin{0.0};
     bool originSet = false;
-    std::vector<Geometry> geometries;  // index = Embree geometry id (attached in order)
+    // index = Embree geometry id (attached in order); stable addresses (Embree user data)
+    std::vector<std::unique_ptr<SceneGeometry>> geometries;
     std::thread worker;
     bool building = false;
 
@@ -63,7 +76,6 @@ PickingScene::PickingScene(PickingOptions options) : m_impl(std::make_unique<Imp
         throw InvalidStateError("Embree: cannot create a device (error " + std::to_string(rtcGetDeviceError(nullptr)) + ")");
     m_impl->scene = rtcNewScene(m_impl->device);
     rtcSetSceneBuildQuality(m_impl->scene, options.fastBuild ? RTC_BUILD_QUALITY_LOW : RTC_BUILD_QUALITY_MEDIUM);
-    rtcSetSceneFlags(m_impl->scene, RTC_SCENE_FLAG_ROBUST);
 }
 
 PickingScene::~PickingScene() = default;
@@ -76,6 +88,137 @@ void PickingScene::setOrigin(const glm::dvec3& origin) {
 
 glm::dvec3 PickingScene::origin() const { return m_impl->origin; }
 
+namespace {
+
+constexpr std::uint32_t kClusterSize = 16;
+
+std::uint64_t spread3(std::uint64_t v) {
+    v &= 0x3FF;
+    v = (v | v << 16) & 0x30000FFull;
+    v = (v | v << 8) & 0x300F00Full;
+    v = (v | v << 4) & 0x30C30C3ull;
+    v = (v | v << 2) & 0x9249249ull;
+    return v;
+}
+
+// LSD radix sort of (30-bit code << 32 | index) on the code bits: 4 passes of 8 bits.
+void radixSortByHigh32(std::vector<std::uint64_t>& keys) {
+    std::vector<std::uint64_t> tmp(keys.size());
+    for (int pass = 0; pass < 4; ++pass) {
+        const int shift = 32 + 8 * pass;
+        std::size_t count[257] = {};
+        for (std::uint64_t k : keys) ++count[((k >> shift) & 0xFF) + 1];
+        for (int i = 0; i < 256; ++i) count[i + 1] += count[i];
+        for (std::uint64_t k : keys) tmp[count[(k >> shift) & 0xFF]++] = k;
+        keys.swap(tmp);
+    }
+}
+
+}  // namespace
+
+namespace {
+
+void buildClusters(const PointCloud& cloud, const glm::vec3& shift, SceneGeometry& geo) {
+    glm::vec3 lo(std::numeric_limits<float>::max()), hi(std::numeric_limits<float>::lowest());
+    for (const glm::vec3& p : cloud.positions)
+        if (finite(p)) {
+            lo = glm::min(lo, p);
+            hi = glm::max(hi, p);
+        }
+    const float extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, 1e-6f});
+    const float scale = 1023.0f / extent;
+    std::vector<std::uint64_t> keys;
+    keys.reserve(cloud.size());
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+        const glm::vec3& p = cloud.positions[i];
+        if (!finite(p)) continue;  // never hit
+        const glm::uvec3 q((p - lo) * scale);
+        const std::uint64_t code = spread3(q.x) | spread3(q.y) << 1 | spread3(q.z) << 2;
+        keys.push_back(code << 32 | i);
+    }
+    radixSortByHigh32(keys);
+    geo.centers.resize(keys.size());
+    geo.pointIndex.resize(keys.size());
+    for (std::size_t k = 0; k < keys.size(); ++k) {
+        const auto i = static_cast<std::uint32_t>(keys[k] & 0xFFFFFFFFu);
+        geo.pointIndex[k] = i;
+        geo.centers[k] = cloud.positions[i] + shift;
+    }
+    for (std::size_t k = 0; k < keys.size(); k += kClusterSize) geo.clusterStart.push_back(static_cast<std::uint32_t>(k));
+    geo.clusterStart.push_back(static_cast<std::uint32_t>(keys.size()));
+}
+
+void clusterBounds(const struct RTCBoundsFunctionArguments* args) {
+    const auto& geo = *static_cast<const SceneGeometry*>(args->geometryUserPtr);
+    glm::vec3 lo(std::numeric_limits<float>::max()), hi(std::numeric_limits<float>::lowest());
+    for (std::uint32_t k = geo.clusterStart[args->primID]; k < geo.clusterStart[args->primID + 1]; ++k) {
+        lo = glm::min(lo, geo.centers[k]);
+        hi = glm::max(hi, geo.centers[k]);
+    }
+    RTCBounds* b = args->bounds_o;
+    b->lower_x = lo.x - geo.radius;
+    b->lower_y = lo.y - geo.radius;
+    b->lower_z = lo.z - geo.radius;
+    b->upper_x = hi.x + geo.radius;
+    b->upper_y = hi.y + geo.radius;
+    b->upper_z = hi.z + geo.radius;
+}
+
+// Nearest entry t of the ray into the sphere (or the exit if the origin is inside), within
+// [tnear, tfar]; returns false if none.
+bool raySphere(const glm::vec3& o, const glm::vec3& d, const glm::vec3& c, float r, float tnear, float tfar, float& t) {
+    const glm::vec3 oc = o - c;
+    const float b = glm::dot(oc, d);
+    // r² − |oc − b·d|² rather than b² − (|oc|² − r²): the latter cancels catastrophically in float
+    // when the eye is tens of metres from a centimetre-sized sphere.
+    const glm::vec3 h = oc - b * d;
+    const float disc = r * r - glm::dot(h, h);
+    if (disc < 0.0f) return false;
+    const float s = std::sqrt(disc);
+    float t0 = -b - s;
+    if (t0 < tnear) t0 = -b + s;
+    if (t0 < tnear || t0 > tfar) return false;
+    t = t0;
+    return true;
+}
+
+void clusterIntersect(const struct RTCIntersectFunctionNArguments* args) {
+    if (!args->valid[0]) return;
+    const auto& geo = *static_cast<const SceneGeometry*>(args->geometryUserPtr);
+    auto* rh = reinterpret_cast<RTCRayHit*>(args->rayhit);  // N = 1: rtcIntersect1
+    const glm::vec3 o(rh->ray.org_x, rh->ray.org_y, rh->ray.org_z);
+    const glm::vec3 d(rh->ray.dir_x, rh->ray.dir_y, rh->ray.dir_z);  // unit length (pick() normalises)
+    for (std::uint32_t k = geo.clusterStart[args->primID]; k < geo.clusterStart[args->primID + 1]; ++k) {
+        float t;
+        if (!raySphere(o, d, geo.centers[k], geo.radius, rh->ray.tnear, rh->ray.tfar, t)) continue;
+        const glm::vec3 n = (o + t * d - geo.centers[k]) / geo.radius;
+        rh->ray.tfar = t;
+        rh->hit.Ng_x = n.x;
+        rh->hit.Ng_y = n.y;
+        rh->hit.Ng_z = n.z;
+        rh->hit.u = rh->hit.v = 0.0f;
+        rh->hit.primID = geo.pointIndex[k];
+        rh->hit.geomID = args->geomID;
+        rh->hit.instID[0] = args->context->instID[0];
+    }
+}
+
+void clusterOccluded(const struct RTCOccludedFunctionNArguments* args) {
+    if (!args->valid[0]) return;
+    const auto& geo = *static_cast<const SceneGeometry*>(args->geometryUserPtr);
+    auto* ray = reinterpret_cast<RTCRay*>(args->ray);
+    const glm::vec3 o(ray->org_x, ray->org_y, ray->org_z), d(ray->dir_x, ray->dir_y, ray->dir_z);
+    for (std::uint32_t k = geo.clusterStart[args->primID]; k < geo.clusterStart[args->primID + 1]; ++k) {
+        float t;
+        if (raySphere(o, d, geo.centers[k], geo.radius, ray->tnear, ray->tfar, t)) {
+            ray->tfar = -std::numeric_limits<float>::infinity();
+            return;
+        }
+    }
+}
+
+}  // namespace
+
 float PickingScene::addPoints(std::uint64_t owner, std::shared_ptr<const PointCloud> cloud, float radius) {
     if (m_impl->building || m_ready) throw InvalidStateError("picking scene: cannot add a point cloud after the build started");
     if (!cloud || cloud->empty()) throw InvalidArgumentError("picking scene: empty point cloud");
@@ -87,37 +230,29 @@ float PickingScene::addPoints(std::uint64_t owner, std::shared_ptr<const PointCl
         radius = static_cast<float>(0.5 * estimatePointSpacing(*cloud, 4, 1000));
         if (!(radius > 0.0f)) radius = 0.01f;  // all points coincide: any small sphere will do
     }
-    const std::size_t n = cloud->size();
-    RTCGeometry g = rtcNewGeometry(m_impl->device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
-    auto* v = static_cast<float*>(
-        rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), n));
-    if (!v) {
-        rtcReleaseGeometry(g);
-        throw InvalidStateError("Embree: cannot allocate " + std::to_string(n) + " points");
-    }
-    const glm::vec3 shift(cloud->origin - m_impl->origin);
-    const float nan = std::numeric_limits<float>::quiet_NaN();
-    for (std::size_t i = 0; i < n; ++i) {
-        const glm::vec3& p = cloud->positions[i];
-        // Embree ignores primitives with non-finite coordinates, so NaN points simply cannot be hit.
-        const glm::vec3 q = finite(p) ? p + shift : glm::vec3(nan);
-        v[4 * i + 0] = q.x;
-        v[4 * i + 1] = q.y;
-        v[4 * i + 2] = q.z;
-        v[4 * i + 3] = radius;
-    }
+    // Embree's own sphere points go through its curve builder: ~4 s single-threaded for 4.7 M
+    // points. Instead, points are sorted along a Morton curve and grouped in clusters of
+    // kClusterSize; each cluster is one user primitive (its bounds = the points' box grown by the
+    // radius) whose intersector tests its spheres. The BVH then has 16x fewer primitives.
+    auto geo = std::make_unique<SceneGeometry>();
+    geo->owner = owner;
+    geo->kind = PickKind::Point;
+    geo->radius = radius;
+    buildClusters(*cloud, glm::vec3(cloud->origin - m_impl->origin), *geo);
+    RTCGeometry g = rtcNewGeometry(m_impl->device, RTC_GEOMETRY_TYPE_USER);
+    rtcSetGeometryUserPrimitiveCount(g, static_cast<unsigned>(geo->clusterStart.size() - 1));
+    rtcSetGeometryUserData(g, geo.get());
+    rtcSetGeometryBoundsFunction(g, clusterBounds, nullptr);
+    rtcSetGeometryIntersectFunction(g, clusterIntersect);
+    rtcSetGeometryOccludedFunction(g, clusterOccluded);
     rtcCommitGeometry(g);
     const unsigned id = rtcAttachGeometry(m_impl->scene, g);
     rtcReleaseGeometry(g);
     if (id != m_impl->geometries.size()) throw InvalidStateError("Embree: unexpected geometry id");
-    Impl::Geometry geo;
-    geo.owner = owner;
-    geo.kind = PickKind::Point;
-    geo.cloud = std::move(cloud);
+    geo->cloud = std::move(cloud);
     m_impl->geometries.push_back(std::move(geo));
     return radius;
 }
-
 void PickingScene::addMesh(std::uint64_t owner, std::shared_ptr<const Mesh> mesh) {
     if (m_impl->building || m_ready) throw InvalidStateError("picking scene: cannot add a mesh after the build started");
     if (!mesh || mesh->empty()) throw InvalidArgumentError("picking scene: empty mesh");
@@ -164,11 +299,11 @@ void PickingScene::addMesh(std::uint64_t owner, std::shared_ptr<const Mesh> mesh
     const unsigned id = rtcAttachGeometry(m_impl->scene, g);
     rtcReleaseGeometry(g);
     if (id != m_impl->geometries.size()) throw InvalidStateError("Embree: unexpected geometry id");
-    Impl::Geometry geo;
-    geo.owner = owner;
-    geo.kind = PickKind::Face;
-    geo.mesh = std::move(mesh);
-    geo.triangleFace = std::move(triFace);
+    auto geo = std::make_unique<SceneGeometry>();
+    geo->owner = owner;
+    geo->kind = PickKind::Face;
+    geo->mesh = std::move(mesh);
+    geo->triangleFace = std::move(triFace);
     m_impl->geometries.push_back(std::move(geo));
 }
 
@@ -235,7 +370,8 @@ PickResult PickingScene::pick(const PickRay& ray, const PickFilter& filter) cons
         rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
         rtcIntersect1(m_impl->scene, &ctx, &rh);
         if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return out;
-        const Impl::Geometry& g = m_impl->geometries[rh.hit.geomID];
+        const SceneGeometry& g = *m_impl->geometries[rh.hit.geomID];
+        // Point clusters report the cloud index in primID (see clusterIntersect).
         const std::uint32_t element = g.kind == PickKind::Face ? g.triangleFace[rh.hit.primID] : rh.hit.primID;
         if (!filter || filter(g.owner, g.kind, element)) {
             out.hit = true;
