@@ -1,0 +1,281 @@
+#include "algo/auto_split.h"
+
+#include "algo/potts_dp.h"
+#include "algo/wpgma.h"
+#include "model/error.h"
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <string>
+
+namespace fenestra {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+std::string rectText(const PixelRect& r) {
+    return std::to_string(r.x) + "," + std::to_string(r.y) + "," + std::to_string(r.w) + "," + std::to_string(r.h);
+}
+
+// Tuned on the CMP base set (docs/autosplit.md): Paper = absolute lambda; Improved = per 1000 rows.
+constexpr double kPaperLambda = 0.25;
+constexpr double kImprovedLambda = 0.5;
+
+int oddAtLeastOne(int v) { return std::max(1, v % 2 == 0 ? v + 1 : v); }
+
+// The paper's low-frequency image G: Gaussian with kernel (w/2 × h/2, made odd) and
+// sigma = max(w,h)/10, per channel. With exact = false it is evaluated on a grid decimated by
+// s ~ sigma/8 (area average down, Gaussian of matching variance and truncation, bilinear up):
+// the Gaussian is so wide that G has no detail at that scale, and the full-resolution separable
+// filter would cost w·h·(w+h)/2 multiply-adds (≈1 s for 1024×768). The variances of the three
+// steps add up to sigma² (box s²/12, Gaussian (s·sigma_s)², bilinear tent s²/6).
+cv::Mat lowFrequency(const cv::Mat& src, bool exact) {
+    const int w = src.cols;
+    const int h = src.rows;
+    const int kx = oddAtLeastOne(w / 2);
+    const int ky = oddAtLeastOne(h / 2);
+    const double sigma = std::max(w, h) / 10.0;
+    cv::Mat g;
+    const int s = static_cast<int>(std::floor(sigma / 8.0));
+    if (exact || s <= 1) {
+        cv::GaussianBlur(src, g, cv::Size(kx, ky), sigma, sigma, cv::BORDER_REFLECT_101);
+        return g;
+    }
+    const cv::Size small((w + s - 1) / s, (h + s - 1) / s);
+    cv::Mat down, blurred;
+    cv::resize(src, down, small, 0, 0, cv::INTER_AREA);
+    const double sigmaSmall = std::sqrt(std::max(sigma * sigma - s * s / 4.0, 0.25)) / s;
+    const int kxs = 2 * static_cast<int>(std::lround((kx / 2) / static_cast<double>(s))) + 1;
+    const int kys = 2 * static_cast<int>(std::lround((ky / 2) / static_cast<double>(s))) + 1;
+    cv::GaussianBlur(down, blurred, cv::Size(kxs, kys), sigmaSmall, sigmaSmall, cv::BORDER_REFLECT_101);
+    cv::resize(blurred, g, src.size(), 0, 0, cv::INTER_LINEAR);
+    return g;
+}
+
+void validate(const ImageRgb8& image, std::span<const PixelRect> regions, SplitDirection dir,
+              const AutoSplitParams& p) {
+    if (image.empty()) throw InvalidArgumentError("auto-split: the image is empty");
+    if (image.data.size() != static_cast<std::size_t>(image.width) * image.height * 3)
+        throw InvalidArgumentError("auto-split: image buffer does not match its size");
+    if (regions.empty()) throw InvalidArgumentError("auto-split: no region given");
+    if (p.k < 1) throw InvalidArgumentError("auto-split: k must be >= 1, got " + std::to_string(p.k));
+    if (!std::isfinite(p.lambda) || p.lambda < 0.0)
+        throw InvalidArgumentError("auto-split: lambda must be finite and >= 0, got " + std::to_string(p.lambda));
+    if (p.featureSamples < 0)
+        throw InvalidArgumentError("auto-split: featureSamples must be >= 0, got " + std::to_string(p.featureSamples));
+    long long rows = 0;
+    for (const PixelRect& r : regions) {
+        if (r.w <= 0 || r.h <= 0) throw InvalidArgumentError("auto-split: region " + rectText(r) + " is empty");
+        if (r.x < 0 || r.y < 0 || static_cast<long long>(r.x) + r.w > image.width ||
+            static_cast<long long>(r.y) + r.h > image.height)
+            throw InvalidArgumentError("auto-split: region " + rectText(r) + " is not inside the " +
+                                       std::to_string(image.width) + "x" + std::to_string(image.height) + " image");
+        rows += dir == SplitDirection::Horizontal ? r.h : r.w;
+    }
+    const char* unit = dir == SplitDirection::Horizontal ? "rows" : "columns";
+    if (p.k > rows)
+        throw InvalidArgumentError("auto-split: k=" + std::to_string(p.k) + " is larger than the " +
+                                   std::to_string(rows) + " " + unit + " of the region(s)");
+    if (rows > kAutoSplitMaxRows)
+        throw InvalidArgumentError("auto-split: " + std::to_string(rows) + " " + unit + " exceed the limit of " +
+                                   std::to_string(kAutoSplitMaxRows));
+}
+
+}  // namespace
+
+std::vector<float> lowFrequencyImage(const ImageRgb8& image, bool exact) {
+    if (image.empty() || image.data.size() != static_cast<std::size_t>(image.width) * image.height * 3)
+        throw InvalidArgumentError("low-pass: the image is empty or its buffer does not match its size");
+    cv::Mat src(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.data.data()));
+    cv::Mat f;
+    src.convertTo(f, CV_32FC3);
+    const cv::Mat g = lowFrequency(f, exact);
+    std::vector<float> out(static_cast<std::size_t>(image.width) * image.height * 3);
+    for (int y = 0; y < image.height; ++y) {
+        const float* row = g.ptr<float>(y);
+        std::copy(row, row + 3 * image.width, out.begin() + static_cast<std::ptrdiff_t>(3) * image.width * y);
+    }
+    return out;
+}
+
+AutoSplitParams defaultAutoSplitParams(AutoSplitMode mode) {
+    AutoSplitParams p;
+    p.mode = mode;
+    if (mode == AutoSplitMode::Paper) {
+        p.lambda = kPaperLambda;
+    } else {
+        p.lambda = kImprovedLambda;
+    }
+    return p;
+}
+
+SplitResult autoSplit(const ImageRgb8& image, std::span<const PixelRect> regions, SplitDirection dir,
+                      const AutoSplitParams& params) {
+    validate(image, regions, dir, params);
+    const auto tStart = Clock::now();
+    SplitResult result;
+    const bool horizontal = dir == SplitDirection::Horizontal;
+    const bool improved = params.mode == AutoSplitMode::Improved;
+
+    // ---- 1. regions -> oriented float images (rows = the units being clustered), low-pass removed.
+    auto t0 = Clock::now();
+    cv::Mat whole(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.data.data()));
+    int widest = 0;
+    std::vector<int> chainLengths;
+    for (const PixelRect& r : regions) {
+        widest = std::max(widest, horizontal ? r.w : r.h);
+        chainLengths.push_back(horizontal ? r.h : r.w);
+    }
+    const int samples = params.featureSamples > 0 ? std::min(params.featureSamples, widest) : widest;
+    int n = 0;
+    for (int len : chainLengths) n += len;
+    const int dim = 3 * samples;
+    // Column-major dim × n: each image row is one contiguous feature column.
+    Eigen::MatrixXf features(dim, n);
+    {
+        int col = 0;
+        cv::Mat f, resampled;
+        for (const PixelRect& r : regions) {
+            whole(cv::Rect(r.x, r.y, r.w, r.h)).convertTo(f, CV_32FC3);
+            if (!horizontal) f = f.t();
+            f -= lowFrequency(f, params.exactLowpass);
+            const int interp = samples < f.cols ? cv::INTER_AREA : cv::INTER_LINEAR;
+            if (f.cols == samples)
+                resampled = f;
+            else
+                cv::resize(f, resampled, cv::Size(samples, f.rows), 0, 0, interp);
+            for (int y = 0; y < resampled.rows; ++y, ++col) {
+                const float* src = resampled.ptr<float>(y);  // interleaved RGB: one concatenated vector
+                std::copy(src, src + dim, features.col(col).data());
+            }
+        }
+    }
+    result.ms.lowpassMs = msSince(t0);
+
+    // ---- 2. distances d = 1 - |NCC| via one symmetric Gram product of normalised rows.
+    t0 = Clock::now();
+    std::vector<char> flat(static_cast<std::size_t>(n), 0);
+    for (int i = 0; i < n; ++i) {
+        auto c = features.col(i);
+        c.array() -= c.mean();
+        const double norm = c.norm();
+        // A row without variance has no defined NCC: 1 away from everything but another flat row.
+        if (norm < 1e-3 * std::sqrt(static_cast<double>(dim))) {
+            c.setZero();
+            flat[static_cast<std::size_t>(i)] = 1;
+        } else {
+            c /= static_cast<float>(norm);
+        }
+    }
+    Eigen::MatrixXf gram = Eigen::MatrixXf::Zero(n, n);
+    gram.selfadjointView<Eigen::Lower>().rankUpdate(features.transpose());
+    features.resize(0, 0);
+    const std::size_t N = static_cast<std::size_t>(n);
+    // Distances from the lower triangle of the Gram matrix, written back into it (both triangles)
+    // so that medoids and data costs read them after WPGMA consumed its own copy.
+    for (int j = 0; j < n; ++j) {
+        gram(j, j) = 0.0f;
+        for (int i = j + 1; i < n; ++i) {
+            float v = 1.0f - std::abs(gram(i, j));
+            if (flat[static_cast<std::size_t>(i)] && flat[static_cast<std::size_t>(j)]) v = 0.0f;
+            v = std::clamp(v, 0.0f, 1.0f);
+            gram(i, j) = v;
+            gram(j, i) = v;
+        }
+    }
+    const Eigen::MatrixXf& dist = gram;  // symmetric: dist(i, j) = 1 - |NCC(row i, row j)|
+    std::vector<double> work(N * N);
+    for (std::size_t j = 0; j < N; ++j) {
+        const float* src = dist.col(static_cast<Eigen::Index>(j)).data();
+        std::copy(src, src + N, work.begin() + static_cast<std::ptrdiff_t>(j * N));
+    }
+    result.ms.distancesMs = msSince(t0);
+
+    // ---- 3. exact WPGMA, cut at k, one medoid per cluster as its representative.
+    t0 = Clock::now();
+    const Linkage linkage = wpgmaLinkageInPlace(work, n);
+    std::vector<double>().swap(work);
+    const int k = params.k;
+    const int minSize = improved ? std::max(1, static_cast<int>(std::ceil(params.minClusterFraction * n))) : 1;
+    // Label -1: rows of small clusters split off above the cut (Improved only); they take part
+    // in the DP like every row but represent no kind of row.
+    const std::vector<int> clusterLabels = cutLinkageMinSize(linkage, k, minSize);
+    // Medoid: the member with the smallest summed distance to its cluster (ties: lowest row), so
+    // the data term uses the paper's distance to an actual row; a mean of |NCC|-normalised rows is
+    // ill-defined because NCC ignores the sign.
+    std::vector<int> medoid(static_cast<std::size_t>(k), -1);
+    {
+        std::vector<double> best(static_cast<std::size_t>(k), std::numeric_limits<double>::infinity());
+        for (int i = 0; i < n; ++i) {
+            const int c = clusterLabels[static_cast<std::size_t>(i)];
+            if (c < 0) continue;
+            double sum = 0.0;
+            const float* col = dist.col(i).data();
+            for (int j = 0; j < n; ++j)
+                if (clusterLabels[static_cast<std::size_t>(j)] == c) sum += col[j];
+            if (sum < best[static_cast<std::size_t>(c)]) {
+                best[static_cast<std::size_t>(c)] = sum;
+                medoid[static_cast<std::size_t>(c)] = i;
+            }
+        }
+    }
+    result.ms.clusteringMs = msSince(t0);
+
+    // ---- 4. Potts DP per region chain: data term d(x, medoid of the label).
+    t0 = Clock::now();
+    std::vector<double> cost(N * static_cast<std::size_t>(k), 0.0);
+    for (int i = 0; i < n; ++i)
+        for (int c = 0; c < k; ++c)
+            cost[static_cast<std::size_t>(i) * k + c] = dist(i, medoid[static_cast<std::size_t>(c)]);
+    double lambda = params.lambda;
+    if (improved && params.lambdaPerKilorow) lambda *= static_cast<double>(n) / chainLengths.size() / 1000.0;
+    std::vector<int> labels = pottsLabelChains(cost, k, chainLengths, lambda);
+    if (improved && params.borderFraction > 0.0) {
+        // Merge a too-short first/last segment of each chain into its neighbour.
+        std::size_t start = 0;
+        for (int len : chainLengths) {
+            const int minLen = static_cast<int>(std::floor(params.borderFraction * len));
+            int* l = labels.data() + start;
+            int first = 0;
+            while (first + 1 < len && l[first + 1] == l[0]) ++first;  // last row of the first segment
+            if (first + 1 < len && first + 1 < minLen) std::fill(l, l + first + 1, l[first + 1]);
+            int last = len - 1;
+            while (last > 0 && l[last - 1] == l[len - 1]) --last;  // first row of the last segment
+            if (last > 0 && len - last < minLen) std::fill(l + last, l + len, l[last - 1]);
+            start += static_cast<std::size_t>(len);
+        }
+    }
+    // Canonical numbering: by first appearance over the meta-image.
+    std::vector<int> canon(static_cast<std::size_t>(k), -1);
+    int next = 0;
+    for (int& l : labels) {
+        if (canon[static_cast<std::size_t>(l)] < 0) canon[static_cast<std::size_t>(l)] = next++;
+        l = canon[static_cast<std::size_t>(l)];
+    }
+    std::size_t row = 0;
+    for (std::size_t r = 0; r < regions.size(); ++r) {
+        const int start = horizontal ? regions[r].y : regions[r].x;
+        RegionSplit rs;
+        for (int i = 0; i < chainLengths[r]; ++i, ++row) {
+            if (i == 0 || labels[row] != labels[row - 1]) {
+                if (i > 0) rs.splits.push_back(start + i);
+                rs.segmentLabels.push_back(labels[row]);
+            }
+        }
+        result.regions.push_back(std::move(rs));
+    }
+    result.rowLabels = std::move(labels);
+    result.ms.dpMs = msSince(t0);
+    result.ms.totalMs = msSince(tStart);
+    return result;
+}
+
+}  // namespace fenestra
