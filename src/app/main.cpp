@@ -16,13 +16,14 @@ int main(int argc, char** argv) {
     CLI::App cli{"Fenestra studio: interactive coherence-based façade modeling"};
     std::vector<std::string> files;
     std::string script, screenshot, size = "1400x900", savePath, stateDir;
-    bool noRecovery = false;
+    bool noRecovery = false, verbose = false;
     cli.add_option("files", files, "Images (new façades), a project (.fenestra) or files a view accepts");
     cli.add_option("--script", script, "Action script to replay after opening the files (docs/scripting.md)");
     cli.add_option("--screenshot", screenshot, "Render offscreen after the script, write this PNG and exit");
     cli.add_option("--size", size, "Window size WxH (default 1400x900)");
     cli.add_option("--save-path", savePath, "Where Ctrl+S saves while the project has no file yet");
     cli.add_option("--state-dir", stateDir, "Folder for autosave/recovery and recent files (default $XDG_STATE_HOME/fenestra)");
+    cli.add_flag("--verbose", verbose, "Print every action run and every message on stderr");
     cli.add_flag("--no-recovery", noRecovery, "Do not offer to recover the last session");
     try {
         cli.parse(argc, argv);
@@ -39,6 +40,7 @@ int main(int argc, char** argv) {
     options.enableAutosave = !batch;
     options.offerRecovery = !batch && !noRecovery;
     options.stateDir = stateDir;
+    options.verbose = verbose;
     try {
         fenestra::Studio studio(options);
         try {

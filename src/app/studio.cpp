@@ -96,12 +96,14 @@ Studio::Studio(StudioOptions options)
 }
 
 Studio::~Studio() {
+    makeCurrent();  // GL objects of the views belong to this studio's context
     m_views.clear();
     m_panels.clear();
     if (m_imguiReady) {
+        makeCurrent();
         ImGui_ImplOpenGL3_Shutdown();
         ImGui_ImplGlfw_Shutdown();
-        ImGui::DestroyContext();
+        ImGui::DestroyContext(m_imgui);
     }
     m_offscreen.reset();
     if (g_dropTarget == this) g_dropTarget = nullptr;
@@ -113,6 +115,12 @@ bool Studio::runAction(const std::string& id, const ActionArgs& args) {
     try {
         m_actions.run(m_session, id, args);
         m_session.pruneSelection();
+        if (m_options.verbose) {
+            std::string line = "ran " + id;
+            for (const auto& w : args.positional) line += " " + w;
+            for (const auto& [k, v] : args.named) line += " " + k + "=" + v;
+            log(LogEntry::Info, line);
+        }
         requestRedraw();
         return true;
     } catch (const std::exception& e) {
@@ -224,7 +232,7 @@ void Studio::log(LogEntry::Level level, std::string text) {
     m_status = text;
     m_log.push_back({level, std::move(text)});
     while (m_log.size() > 500) m_log.pop_front();
-    if (level == LogEntry::Error) std::fprintf(stderr, "fenestra: %s\n", m_log.back().text.c_str());
+    if (level == LogEntry::Error || m_options.verbose) std::fprintf(stderr, "fenestra: %s\n", m_log.back().text.c_str());
 }
 
 void Studio::setTool(Tool t) {
@@ -359,7 +367,8 @@ void Studio::initGraphics(int width, int height, bool visible) {
     glfwSetDropCallback(w, onDrop);
     g_dropTarget = this;
     IMGUI_CHECKVERSION();
-    ImGui::CreateContext();
+    m_imgui = ImGui::CreateContext();
+    ImGui::SetCurrentContext(m_imgui);
     ImGuiIO& io = ImGui::GetIO();
     io.IniFilename = nullptr;  // the layout is fixed (StudioLayout); no imgui.ini next to the user's files
     ImGui::StyleColorsDark();
@@ -396,7 +405,13 @@ void Studio::renderViews(int fbW, int fbH) {
     }
 }
 
+void Studio::makeCurrent() {
+    if (m_context) m_context->makeCurrent();
+    if (m_imgui) ImGui::SetCurrentContext(m_imgui);
+}
+
 void Studio::uiPass() {
+    makeCurrent();
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
@@ -436,6 +451,7 @@ void Studio::runWindow() {
 
 ImageRgb8 Studio::renderOffscreen(int frames) {
     if (!m_context) throw InvalidStateError("no graphics context (initGraphics first)");
+    makeCurrent();
     int fbW = 0, fbH = 0;
     glfwGetFramebufferSize(m_context->window(), &fbW, &fbH);
     if (!m_offscreen)

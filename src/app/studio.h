@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+struct ImGuiContext;
+
 namespace fenestra {
 
 enum class Tool { Select, SplitH, SplitV, RemoveLine, Polygon, Rectify };
@@ -40,6 +42,7 @@ struct StudioOptions {
     bool enableAutosave = true;       // off for scripts/screenshots/tests
     bool offerRecovery = true;
     double autosaveSeconds = 60.0;
+    bool verbose = false;             // every action and message also on stderr (--verbose)
     std::string stateDir;             // empty: $XDG_STATE_HOME/fenestra or ~/.local/state/fenestra
 };
 
@@ -159,6 +162,8 @@ private:
     std::unique_ptr<render::GlContext> m_context;
     std::unique_ptr<render::RenderTarget> m_offscreen;
     bool m_imguiReady = false;
+    ImGuiContext* m_imgui = nullptr;  // each studio owns its ImGui context (tests run several)
+    void makeCurrent();
     std::vector<std::unique_ptr<View>> m_views;
     std::vector<std::unique_ptr<Panel>> m_panels;
     int m_secondary = -1;

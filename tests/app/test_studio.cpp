@@ -1,0 +1,240 @@
+// Studio tests: scripted GUI flows through `fenestra --script … --screenshot …` (the document is
+// saved by the script and loaded here), in-process checks of the studio (shortcuts, recovery),
+// and one test that drives the real window with xdotool under Xvfb.
+#include "app/studio.h"
+
+#include "algo/facade_generator.h"
+#include "model/atomic_file.h"
+#include "model/project_file.h"
+
+#include <gtest/gtest.h>
+
+#include <set>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+using namespace fenestra;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path workDir() {
+    static fs::path dir;
+    if (dir.empty()) {
+        dir = fs::temp_directory_path() / ("fenestra_app_tests_" + std::to_string(::getpid()));
+        fs::create_directories(dir);
+    }
+    return dir;
+}
+
+// A façade with 3 floors × 4 windows at known rows, 480×360.
+const GeneratedFacade& facade() {
+    static GeneratedFacade g = [] {
+        FacadeParams p;
+        p.width = 480;
+        p.height = 360;
+        p.floors = 3;
+        p.columns = 4;
+        p.marginTop = 30;
+        p.marginBottom = 40;
+        p.marginLeft = 30;
+        p.marginRight = 30;
+        p.windowWidth = 60;
+        p.windowHeight = 70;
+        p.noiseSigma = 3.0;
+        GeneratedFacade f = generateFacade(p);
+        saveImage((workDir() / "facade.png").string(), f.image);
+        return f;
+    }();
+    return g;
+}
+
+struct StudioRun {
+    int exitCode = -1;
+    std::string output;
+};
+
+StudioRun runStudio(const std::string& args) {
+    facade();
+    const std::string cmd = "cd '" + workDir().string() + "' && '" FENESTRA_STUDIO "' " + args + " 2>&1";
+    StudioRun r;
+    FILE* p = popen(cmd.c_str(), "r");
+    char buf[512];
+    while (p && fgets(buf, sizeof buf, p)) r.output += buf;
+    const int st = p ? pclose(p) : -1;
+    r.exitCode = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    return r;
+}
+
+std::unique_ptr<Document> runScriptAndLoad(const std::string& name, const std::string& script) {
+    const fs::path s = workDir() / (name + ".txt");
+    const fs::path proj = workDir() / (name + ".fenestra");
+    fs::remove(proj);
+    writeFileAtomically(s.string(), script + "\nsave " + proj.string() + "\n");
+    const StudioRun r = runStudio("facade.png --script " + s.string() + " --screenshot " + (workDir() / (name + ".png")).string() + " --size 900x600");
+    EXPECT_EQ(r.exitCode, 0) << r.output;
+    if (!fs::exists(proj)) return nullptr;
+    return loadProject(proj.string());
+}
+
+const Shape& at(const Document& d, const std::string& path) { return d.tree().shape(d.nodeAtPath(path)); }
+
+}  // namespace
+
+TEST(ScriptedFlow, ManualSplitsAndScreenshot) {
+    auto d = runScriptAndLoad("split", "split 0 dir=h at=120\nsplit 0/1 dir=v at=200");
+    ASSERT_TRUE(d);
+    ASSERT_EQ(at(*d, "0").children.size(), 2u);
+    EXPECT_EQ(at(*d, "0/0").rect.h, 120);
+    EXPECT_EQ(at(*d, "0/1").splitDirection, SplitDirection::Vertical);
+    EXPECT_EQ(at(*d, "0/1/0").rect.w, 200);
+    const ImageRgb8 shot = loadImage((workDir() / "split.png").string());
+    EXPECT_EQ(shot.width, 900);
+    EXPECT_EQ(shot.height, 600);
+}
+
+TEST(ScriptedFlow, SyncSplitActsOnEveryMember) {
+    auto d = runScriptAndLoad("sync", "split 0 dir=v rel=0.25,0.5,0.75\nselect 0/0 0/1 0/2 0/3\nsync-group-create name=cols\nsplit 0/2 dir=h at=90");
+    ASSERT_TRUE(d);
+    ASSERT_EQ(at(*d, "0").children.size(), 4u);
+    for (int i = 0; i < 4; ++i) {
+        const Shape& col = at(*d, "0/" + std::to_string(i));
+        ASSERT_EQ(col.children.size(), 2u) << "column " << i;
+        EXPECT_EQ(d->tree().shape(col.children[0]).rect.h, 90);
+    }
+    EXPECT_TRUE(d->groupByName("cols").sync);
+}
+
+TEST(ScriptedFlow, AutoSplitFindsTheFloors) {
+    auto d = runScriptAndLoad("auto", "autosplit-params dir=h k=2\nautosplit 0 dir=h k=2");
+    ASSERT_TRUE(d);
+    const Shape& root = at(*d, "0");
+    // 3 window floors between wall bands: 7 rows; every split line within 3 px of a true edge.
+    ASSERT_EQ(root.children.size(), 7u);
+    const std::vector<double> lines = d->tree().splitPositions(root.id);
+    for (std::size_t i = 0; i < lines.size(); ++i) EXPECT_NEAR(lines[i], facade().rowEdges[i], 3.0);
+    EXPECT_NE(d->tree().shape(root.children[1]).clusterId, kNoCluster);
+}
+
+TEST(ScriptedFlow, UndoAndRedo) {
+    auto d = runScriptAndLoad("undo", "split 0 dir=h at=100\nsplit 0/1 dir=h at=200\nsplit 0/0 dir=v at=50\nundo\nundo\nredo");
+    ASSERT_TRUE(d);
+    ASSERT_EQ(at(*d, "0").children.size(), 2u);
+    EXPECT_EQ(at(*d, "0/1").children.size(), 2u);
+    EXPECT_TRUE(at(*d, "0/0").isLeaf());
+}
+
+TEST(ScriptedFlow, BadInputGivesAMessageAndExitCode) {
+    const StudioRun missing = runStudio("nothere.png --screenshot x.png --size 640x480");
+    EXPECT_EQ(missing.exitCode, 1);
+    EXPECT_NE(missing.output.find("nothere.png"), std::string::npos) << missing.output;
+    writeFileAtomically((workDir() / "bad.txt").string(), "split 0 dir=h at=100\nsplit 0 dir=x at=3\n");
+    const StudioRun bad = runStudio("facade.png --script bad.txt --screenshot y.png --size 640x480");
+    EXPECT_EQ(bad.exitCode, 1);
+    EXPECT_NE(bad.output.find("line 2"), std::string::npos) << bad.output;
+    writeFileAtomically((workDir() / "corrupt.fenestra").string(), "{ not json");
+    const StudioRun corrupt = runStudio("corrupt.fenestra --screenshot z.png --size 640x480");
+    EXPECT_EQ(corrupt.exitCode, 1);
+    EXPECT_NE(corrupt.output.find("corrupt.fenestra"), std::string::npos) << corrupt.output;
+}
+
+TEST(StudioInProcess, ShortcutsAutosaveAndRecovery) {
+    facade();
+    StudioOptions o;
+    o.stateDir = (workDir() / "state").string();
+    o.offerRecovery = false;
+    Studio st(o);
+    st.initGraphics(800, 600, false);
+    // Every registered shortcut is unique.
+    std::set<std::string> seen;
+    for (const Action& a : st.actions().all()) {
+        if (a.shortcut.empty()) continue;
+        EXPECT_TRUE(seen.insert(a.shortcut).second) << "duplicate shortcut " << a.shortcut << " (" << a.id << ")";
+    }
+    EXPECT_TRUE(st.actions().find("rectify"));
+    ASSERT_TRUE(st.openFile((workDir() / "facade.png").string()));
+    ASSERT_TRUE(st.runLine("split 0 dir=h at=150"));
+    EXPECT_FALSE(st.runLine("split 0 dir=h at=-5"));  // logged, not thrown
+    EXPECT_EQ(st.logEntries().back().level, LogEntry::Error);
+    st.autosaveNow();
+    ASSERT_TRUE(st.recoveryAvailable());
+    Studio again(o);
+    again.initGraphics(800, 600, false);
+    ASSERT_TRUE(again.recoverLastSession());
+    EXPECT_EQ(again.session().document().tree().size(), 3u);
+    again.discardRecovery();
+    EXPECT_FALSE(again.recoveryAvailable());
+    // A frame renders offscreen with the preview beside the façade.
+    ASSERT_TRUE(again.runLine("view-preview on"));
+    const ImageRgb8 img = again.renderOffscreen(2);
+    EXPECT_EQ(img.width, 800);
+}
+
+TEST(StudioInProcess, RectifyMapsAQuadrilateralOntoARectangle) {
+    facade();
+    StudioOptions o;
+    o.enableAutosave = false;
+    o.offerRecovery = false;
+    Studio st(o);
+    ASSERT_TRUE(st.openFile((workDir() / "facade.png").string()));
+    ASSERT_TRUE(st.runLine("rectify corners=30,30,450,30,450,320,30,320 out=" + (workDir() / "rect.png").string()));
+    ASSERT_EQ(st.session().document().facades().size(), 2u);
+    EXPECT_EQ(st.session().document().facades()[1].imageWidth, 420);
+    EXPECT_EQ(st.session().document().facades()[1].imageHeight, 290);
+    EXPECT_FALSE(st.runLine("rectify corners=0,0,10,10,20,20,30,30 out=bad.png"));  // collinear: a message, no crash
+}
+
+// The real window, real X input events: split twice with the H tool, Ctrl+Z, Ctrl+S.
+TEST(RealWindow, XdotoolSplitUndoSave) {
+    if (std::system("command -v xdotool >/dev/null 2>&1") != 0) GTEST_SKIP() << "xdotool not installed";
+    facade();
+    const fs::path proj = workDir() / "xdotool.fenestra";
+    fs::remove(proj);
+    const int W = 1000, H = 700;
+    const std::string launch = "cd '" + workDir().string() + "' && '" FENESTRA_STUDIO "' facade.png --size 1000x700 --no-recovery --state-dir '" +
+                               (workDir() / "xstate").string() + "' --save-path '" + proj.string() + "' --verbose > xdotool.log 2>&1 & echo $!";
+    FILE* p = popen(launch.c_str(), "r");
+    char pid[32] = {0};
+    ASSERT_TRUE(p && fgets(pid, sizeof pid, p));
+    pclose(p);
+    auto sh = [](const std::string& c) { return std::system(c.c_str()); };
+    ASSERT_EQ(sh("xdotool search --sync --onlyvisible --name Fenestra > /dev/null"), 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    // Where the photo is: the façade view fits it into the primary rectangle (Camera2D::fit).
+    const StudioLayout l = StudioLayout::compute(W, H, false);
+    const double zoom = 0.95 * std::min(l.primary.width / 480.0, l.primary.height / 360.0);
+    auto screen = [&](double ix, double iy) {
+        return std::to_string(int(l.primary.x + l.primary.width / 2.0 + (ix - 240) * zoom)) + " " +
+               std::to_string(int(l.primary.y + l.primary.height / 2.0 + (iy - 180) * zoom));
+    };
+    const std::string wid = "$(xdotool search --onlyvisible --name Fenestra | head -1)";
+    auto step = [&](const std::string& c) {
+        EXPECT_EQ(sh("xdotool " + c), 0) << c;
+        std::this_thread::sleep_for(std::chrono::milliseconds(400));
+    };
+    step("mousemove --window " + wid + " " + screen(240, 180));
+    step("key h");
+    step("click 1");                                            // split the façade at y ≈ 180
+    step("mousemove --window " + wid + " " + screen(240, 270));
+    step("click 1");                                            // split the lower half at y ≈ 270
+    step("key ctrl+z");                                         // undo the second split
+    step("key ctrl+s");
+    for (int i = 0; i < 30 && !fs::exists(proj); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    step("key ctrl+q");
+    sh(std::string("sleep 1; kill ") + pid + " 2>/dev/null");
+    ASSERT_TRUE(fs::exists(proj)) << readFile((workDir() / "xdotool.log").string());
+    auto d = loadProject(proj.string());
+    const Shape& root = at(*d, "0");
+    ASSERT_EQ(root.children.size(), 2u);
+    EXPECT_EQ(root.splitDirection, SplitDirection::Horizontal);
+    EXPECT_NEAR(d->tree().splitPositions(root.id)[0], 180, 3);
+    EXPECT_TRUE(at(*d, "0/0").isLeaf());
+    EXPECT_TRUE(at(*d, "0/1").isLeaf());
+}
