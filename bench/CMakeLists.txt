@@ -17,3 +17,7 @@ foreach(name bench_picking bench_points)
     target_link_libraries(${name} PRIVATE fenestra_render)
   endif()
 endforeach()
+# bench_studio renders the studio offscreen: it needs the app layer (and an X display to run).
+if(TARGET bench_studio AND TARGET fenestra_studio)
+  target_link_libraries(bench_studio PRIVATE fenestra_studio)
+endif()
