@@ -2,6 +2,7 @@
 // view; the first view is the primary (left) one, the others can be shown on the right.
 #include "app/facade_view.h"
 #include "app/preview_view.h"
+#include "app/scan_view.h"
 #include "app/view.h"
 
 namespace fenestra {
@@ -10,6 +11,7 @@ void registerStudioViews(StudioExtensions& ext) {
     ext.views.push_back([](Studio& s) { return std::make_unique<FacadeView>(s); });
     ext.views.push_back([](Studio& s) { return std::make_unique<PreviewView>(s); });
     // Further views (the scan viewer of issue 4) register here, one line each.
+    registerScanViewer(ext);  // scan view, its panel, opener for clouds and meshes (app/scan_view.h)
 }
 
 }  // namespace fenestra

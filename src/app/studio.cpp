@@ -1,5 +1,7 @@
 #include "app/studio.h"
 
+#include "app/scan_actions.h"
+
 #include "algo/rectify.h"
 #include "app/facade_view.h"
 #include "model/actions/script.h"
@@ -90,6 +92,7 @@ Studio::Studio(StudioOptions options)
     registerRectifyAction(m_actions, m_images);
     registerStudioActions(m_actions, *this);
     registerStudioViews(m_extensions);
+    registerScanActions(m_actions);  // open-scan, open-mesh, scan-* (app/scan_actions.h)
     loadRecent();
     m_lastAutosave = OperationLog::monotonicSeconds();
     if (m_options.offerRecovery && recoveryAvailable()) m_recoveryPrompt = true;

@@ -138,6 +138,13 @@ ScanRenderer::ScanRenderer()
 
 ScanRenderer::~ScanRenderer() = default;
 
+bool ScanRenderer::softwareRasterizer() {
+    const auto* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    const std::string s = r ? r : "";
+    return s.find("llvmpipe") != std::string::npos || s.find("softpipe") != std::string::npos ||
+           s.find("SwiftShader") != std::string::npos;
+}
+
 std::size_t ScanRenderer::totalPoints() const {
     std::size_t n = 0;
     for (const auto& [id, c] : m_clouds) n += c->count;

@@ -59,6 +59,10 @@ public:
     void draw(const ScanLayers& layers, const glm::dmat4& view, const glm::dmat4& projection,
               const ScanDrawSettings& settings);
 
+    /// True when the current GL context is a software rasteriser (Mesa llvmpipe/softpipe), where
+    /// the studio limits the point budget.
+    static bool softwareRasterizer();
+
     /// The common render origin: the first layer's global shift.
     glm::dvec3 origin() const { return m_origin; }
     bool hasOrigin() const { return m_hasOrigin; }

@@ -1,0 +1,95 @@
+#pragma once
+// The scan viewer's 3-D view and panel (issue 4): point clouds and meshes of the document's scan
+// layers, Embree picking, measurement, rectangle/lasso selection.
+//
+// Controls (when ImGui does not want the mouse/keyboard):
+//   left drag orbit · right/middle drag pan · wheel zoom · W/A/S/D fly, Q/E down/up (Shift: 5x)
+//   left click picks (Navigate), adds a measurement point (Measure), drags a rectangle or lasso
+//   (Select tools; Shift adds to the selection, Ctrl removes). F fits to the selection (or all).
+// Level of detail: while the camera moves (and 0.25 s after) each frame draws a prefix of the
+// LOD-ordered points (movingBudget); at rest it draws restBudget (0 = all). On llvmpipe the
+// defaults are 200 k / 2 M points, on a GPU all points in both cases.
+
+#include "app/view.h"
+#include "render/embree_picking.h"
+#include "render/scan_camera.h"
+#include "render/scan_renderer.h"
+
+#include <atomic>
+#include <memory>
+#include <optional>
+#include <thread>
+#include <vector>
+
+namespace fenestra {
+
+enum class ScanTool { Navigate, Measure, SelectRect, SelectLasso };
+
+/// What the panel shows about a pick.
+struct ScanPick {
+    render::PickResult result;
+    ScanLayerId layer = kNoScanLayer;
+    std::string description;  // index, world coordinates, attributes
+};
+
+class ScanView : public View {
+public:
+    explicit ScanView(Studio& studio);
+    ~ScanView() override;
+    std::string name() const override { return "Scan"; }
+    void input(const ViewInput& in, const render::ViewRect& rect) override;
+    void render(const render::ViewRect& rect, int framebufferHeight) override;
+    void toolbar() override;
+    bool animating() const override;
+
+    /// The panel's content (picked point, measurements, layer list, display settings).
+    void panel();
+
+    // For tests and scripts.
+    render::ScanCamera& camera() { return m_camera; }
+    render::ScanDrawSettings& settings() { return m_settings; }
+    ScanTool tool() const { return m_tool; }
+    void setTool(ScanTool t) { m_tool = t; }
+    /// Blocks until the picking BVH for the current layers is built; false if there are none.
+    bool waitForPicking();
+    /// Picks at a window pixel inside the last rendered view rectangle.
+    std::optional<ScanPick> pickAtWindow(double x, double y);
+    const std::vector<ScanPick>& measurePicks() const { return m_measure; }
+    const std::optional<ScanPick>& lastPick() const { return m_pick; }
+    /// Applies a rectangle or lasso selection given in window pixels (one undo step).
+    void selectInWindow(const std::vector<glm::dvec2>& windowPolygon, bool lasso, bool add, bool remove);
+    void fitToSelection();
+    std::size_t drawnPoints() const { return m_renderer ? m_renderer->lastDrawnPoints() : 0; }
+    std::size_t movingBudget = 0, restBudget = 0;  // set on first render from the GL renderer
+
+private:
+    void syncPicking();
+    render::PickCamera pickCamera() const;
+    ScanPick describe(const render::PickResult& r) const;
+
+    Studio& m_studio;
+    std::unique_ptr<render::ScanRenderer> m_renderer;
+    render::ScanCamera m_camera;
+    render::ScanDrawSettings m_settings;
+    ScanTool m_tool = ScanTool::Navigate;
+    bool m_framed = false;
+    double m_lastMotion = -1.0;
+    render::ViewRect m_rect;
+    std::uint64_t m_revision = ~0ull;
+
+    std::unique_ptr<render::PickingScene> m_picking;
+    std::thread m_pickWorker;
+    std::vector<ScanLayerId> m_pickLayers;
+
+    std::optional<ScanPick> m_pick;
+    std::vector<ScanPick> m_measure;
+    std::vector<glm::dvec2> m_drag;  // selection gesture in window pixels
+    bool m_dragging = false;
+    double m_pressX = 0, m_pressY = 0;
+    float m_pickRadius = 4.0f;  // logical pixels
+};
+
+/// Registers the scan view, its panel and the file opener for scans and meshes.
+void registerScanViewer(StudioExtensions& ext);
+
+}  // namespace fenestra
