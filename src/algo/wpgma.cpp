@@ -56,7 +56,9 @@ Linkage wpgmaLinkage(std::span<const double> distances, int n) {
     return wpgmaLinkageInPlace(d, n);
 }
 
-Linkage wpgmaLinkageInPlace(std::span<double> d, int n) {
+namespace {
+template <typename T>
+Linkage nnChain(std::span<T> d, int n) {
     checkSize(d.size(), n);
     const std::size_t N = static_cast<std::size_t>(n);
     for (std::size_t i = 0; i < N; ++i)
@@ -71,7 +73,7 @@ Linkage wpgmaLinkageInPlace(std::span<double> d, int n) {
     std::vector<int> sizes(N, 1);
 
     // Strict total order on pairs (a,b) of active slots: (distance, min slot, max slot).
-    auto less = [&](double da, int a1, int a2, double db, int b1, int b2) {
+    auto less = [&](T da, int a1, int a2, T db, int b1, int b2) {
         if (da != db) return da < db;
         return std::minmax(a1, a2) < std::minmax(b1, b2);
     };
@@ -83,9 +85,9 @@ Linkage wpgmaLinkageInPlace(std::span<double> d, int n) {
     while (active.size() > 1) {
         if (chain.empty()) chain.push_back(*std::min_element(active.begin(), active.end()));
         const int a = chain.back();
-        const double* row = d.data() + static_cast<std::size_t>(a) * N;
+        const T* row = d.data() + static_cast<std::size_t>(a) * N;
         int best = -1;
-        double bestD = 0.0;
+        T bestD = 0;
         for (int c : active) {
             if (c == a) continue;
             if (best < 0 || less(row[c], a, c, bestD, a, best)) {
@@ -111,11 +113,11 @@ Linkage wpgmaLinkageInPlace(std::span<double> d, int n) {
             active[pt] = active.back();
             position[active[pt]] = pt;
             active.pop_back();
-            double* rs = d.data() + static_cast<std::size_t>(s) * N;
-            const double* rt = d.data() + static_cast<std::size_t>(t) * N;
+            T* rs = d.data() + static_cast<std::size_t>(s) * N;
+            const T* rt = d.data() + static_cast<std::size_t>(t) * N;
             for (int c : active) {
                 if (c == s) continue;
-                const double v = (rs[c] + rt[c]) / 2.0;  // WPGMA update
+                const T v = (rs[c] + rt[c]) / T(2);  // WPGMA update
                 rs[c] = v;
                 d[static_cast<std::size_t>(c) * N + s] = v;
             }
@@ -169,6 +171,10 @@ Linkage wpgmaLinkageInPlace(std::span<double> d, int n) {
     }
     return out;
 }
+}  // namespace
+
+Linkage wpgmaLinkageInPlace(std::span<double> d, int n) { return nnChain(d, n); }
+Linkage wpgmaLinkageInPlace(std::span<float> d, int n) { return nnChain(d, n); }
 
 std::vector<int> cutLinkage(const Linkage& linkage, int k) {
     const int n = linkage.leafCount;

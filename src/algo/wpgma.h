@@ -44,6 +44,9 @@ Linkage wpgmaLinkage(std::span<const double> distances, int n);
 /// The same, using `distances` (full symmetric n×n, both triangles filled) as the working matrix:
 /// no copy, the content is destroyed. Throws like wpgmaLinkage.
 Linkage wpgmaLinkageInPlace(std::span<double> distances, int n);
+/// Single precision working matrix (half the memory traffic; the auto-split's distances are
+/// float anyway). Same algorithm and tie rule, averages rounded to float.
+Linkage wpgmaLinkageInPlace(std::span<float> distances, int n);
 
 /// Cuts the dendrogram where exactly k clusters remain (undoes the last k-1 merges) and returns the
 /// cluster label of each leaf, numbered 0..k-1 by first appearance in leaf order.
