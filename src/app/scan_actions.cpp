@@ -109,12 +109,12 @@ void registerScanActions(ActionRegistry& r) {
            OpCategory::None, hasCloud, [](Session& s, const ActionArgs& a) {
                pushStates(s, targetCloudLayer(s, a), kPointSelected, {0, kPointSelected}, "Clear point selection");
            }});
-    r.add({"scan-hide-selected", "Hide selected points", "scan-hide-selected [layer=ID]", "Hides the selected points.", "H",
+    r.add({"scan-hide-selected", "Hide selected points", "scan-hide-selected [layer=ID]", "Hides the selected points.", "",
            OpCategory::None, hasCloud, [](Session& s, const ActionArgs& a) {
                pushStates(s, targetCloudLayer(s, a), kPointSelected, {kPointHidden, kPointSelected}, "Hide selected points");
            }});
     r.add({"scan-delete-selected", "Delete selected points", "scan-delete-selected [layer=ID]",
-           "Deletes the selected points (undoable; dropped on export).", "Delete", OpCategory::None, hasCloud,
+           "Deletes the selected points (undoable; dropped on export).", "", OpCategory::None, hasCloud,
            [](Session& s, const ActionArgs& a) {
                pushStates(s, targetCloudLayer(s, a), kPointSelected, {kPointDeleted, kPointSelected}, "Delete selected points");
            }});

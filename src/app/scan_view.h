@@ -59,6 +59,8 @@ public:
     /// Applies a rectangle or lasso selection given in window pixels (one undo step).
     void selectInWindow(const std::vector<glm::dvec2>& windowPolygon, bool lasso, bool add, bool remove);
     void fitToSelection();
+    /// The rectangle the view was last rendered into (window pixels).
+    const render::ViewRect& viewRect() const { return m_rect; }
     std::size_t drawnPoints() const { return m_renderer ? m_renderer->lastDrawnPoints() : 0; }
     std::size_t movingBudget = 0, restBudget = 0;  // set on first render from the GL renderer
 
