@@ -170,12 +170,15 @@ int main(int argc, char** argv) {
     }
     // --- LAS ---
     for (int format : {3, 6, 7}) {
-        const std::string path = (dir / ("f" + std::to_string(format) + ".las")).string();
+        std::string name = "f";  // appended piecewise: "lit" + std::string trips GCC 12's -Wrestrict
+        name += std::to_string(format) + ".las";
+        const std::string path = (dir / name).string();
         writeLas(path, nLas, format);
         std::size_t got = 0;
         const double t = bestOf(5, [&] { got = readPointCloud(path).size(); });
         const double base = bestOf(5, [&] { scanFile(path); });
-        const std::string what = "LAS read (format " + std::to_string(format) + ")";
+        std::string what = "LAS read (format ";
+        what += std::to_string(format) + ")";
         line(what.c_str(), got, t, base, "scan of the mapped file");
         std::printf("%-44s %s (%.1f Mpts/s vs 20)\n", "  target: >= 20 M points/s", got / t >= 20e6 ? "MET" : "MISSED", got / t / 1e6);
     }

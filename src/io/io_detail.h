@@ -65,8 +65,14 @@ inline const char* parseDouble(const char* first, const char* last, double& valu
 
 /// Shortest text of a token for messages (at most 32 characters).
 inline std::string quoteToken(std::string_view token) {
-    if (token.size() > 32) return "'" + std::string(token.substr(0, 29)) + "...'";
-    return "'" + std::string(token) + "'";
+    // Built by append: `"'" + std::string(...)` trips GCC 12's false -Wrestrict (PR 105651).
+    std::string s;
+    s.reserve(36);
+    s += '\'';
+    s.append(token.substr(0, token.size() > 32 ? 29 : token.size()));
+    if (token.size() > 32) s += "...";
+    s += '\'';
+    return s;
 }
 
 template <class T>

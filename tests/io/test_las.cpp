@@ -33,7 +33,9 @@ TEST(Las, EveryPointFormatReadsCoordinatesIntensityAndColour) {
         for (int format = 0; format <= 10; ++format) {
             if (minor < 4 && format > 5) continue;
             const LasSpec spec = sampleSpec(minor, format, 64);
-            const std::string path = dir.file("f" + std::to_string(minor) + "_" + std::to_string(format) + ".las");
+            std::string name = "f";  // appended piecewise: "lit" + std::string trips GCC 12's -Wrestrict
+            name += std::to_string(minor) + "_" + std::to_string(format) + ".las";
+            const std::string path = dir.file(name);
             writeBytes(path, makeLas(spec));
             PointCloudFileInfo info;
             const PointCloud c = readPointCloud(path, &info);

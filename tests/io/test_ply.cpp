@@ -39,9 +39,15 @@ void expectSameCloud(const PointCloud& a, const PointCloud& b, double tol) {
     ASSERT_EQ(a.hasColors(), b.hasColors());
     ASSERT_EQ(a.hasIntensity(), b.hasIntensity());
     for (std::size_t i = 0; i < a.size(); ++i) {
-        if (a.hasNormals()) ASSERT_NEAR(glm::length(a.normals[i] - b.normals[i]), 0.0f, 1e-6f);
-        if (a.hasColors()) ASSERT_EQ(a.colors[i], b.colors[i]);
-        if (a.hasIntensity()) ASSERT_FLOAT_EQ(a.intensity[i], b.intensity[i]);
+        if (a.hasNormals()) {
+            ASSERT_NEAR(glm::length(a.normals[i] - b.normals[i]), 0.0f, 1e-6f);
+        }
+        if (a.hasColors()) {
+            ASSERT_EQ(a.colors[i], b.colors[i]);
+        }
+        if (a.hasIntensity()) {
+            ASSERT_FLOAT_EQ(a.intensity[i], b.intensity[i]);
+        }
     }
     ASSERT_EQ(a.scalars.size(), b.scalars.size());
     for (std::size_t s = 0; s < a.scalars.size(); ++s) {
