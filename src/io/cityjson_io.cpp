@@ -124,7 +124,18 @@ void walk(Context& c, const json& boundaries, const json* values, const json* su
 
 }  // namespace
 
+Mesh readCityJsonMeshUnchecked(const std::string& path, MeshFileInfo& info);
+
 Mesh readCityJsonMesh(const std::string& path, MeshFileInfo& info) {
+    try {
+        return readCityJsonMeshUnchecked(path, info);
+    } catch (const json::exception& e) {
+        // A member of the wrong JSON type ("type": 5, "lod": [] …) somewhere not checked explicitly.
+        throw ParseError(path, "", std::string("unexpected CityJSON content (") + e.what() + ")");
+    }
+}
+
+Mesh readCityJsonMeshUnchecked(const std::string& path, MeshFileInfo& info) {
     const MappedFile file(path);
     json doc;
     try {

@@ -134,11 +134,11 @@ PointCloud readLasPoints(const std::string& path, PointCloudFileInfo& info) {
         // LAS 1.4 may put the extra-bytes description in an extended VLR after the points.
         std::uint64_t epos = loadRaw<std::uint64_t>(d + 235);
         const std::uint32_t nE = loadRaw<std::uint32_t>(d + 243);
-        for (std::uint32_t v = 0; v < nE && epos + 60 <= size; ++v) {
+        for (std::uint32_t v = 0; v < nE && size >= 60 && epos <= size - 60; ++v) {
             const std::string user = fixedString(d + epos + 2, 16);
             const int id = loadRaw<std::uint16_t>(d + epos + 18);
             const std::uint64_t len = loadRaw<std::uint64_t>(d + epos + 20);
-            if (epos + 60 + len > size) break;
+            if (len > size - epos - 60) break;  // written this way round so a corrupt length cannot wrap
             if (user == "LASF_Spec" && id == 4)
                 parseExtraBytes(path, d + epos + 60, static_cast<std::size_t>(len), static_cast<std::size_t>(epos + 60), base, recordLength, extras);
             epos += 60 + len;
