@@ -88,6 +88,30 @@ TEST(CityGml, HandWrittenLod2BoxWithACourtyard) {
     }
 }
 
+TEST(CityGml, Lod1SolidWithoutSemanticsIsLabelledFromNormals) {
+    TempDir dir;
+    auto poly = [](const std::vector<glm::dvec3>& pts) {
+        return "<gml:surfaceMember><gml:Polygon><gml:exterior>" + ring(pts) + "</gml:exterior></gml:Polygon></gml:surfaceMember>";
+    };
+    const std::vector<glm::dvec3> c = {{0, 0, 0}, {10, 0, 0}, {10, 6, 0}, {0, 6, 0}, {0, 0, 8}, {10, 0, 8}, {10, 6, 8}, {0, 6, 8}};
+    std::string s = R"(<?xml version="1.0" encoding="UTF-8"?>
+<core:CityModel xmlns:core="http://www.opengis.net/citygml/2.0" xmlns:bldg="http://www.opengis.net/citygml/building/2.0" xmlns:gml="http://www.opengis.net/gml">
+<core:cityObjectMember><bldg:Building gml:id="B1"><bldg:lod1Solid><gml:Solid><gml:exterior><gml:CompositeSurface>)";
+    s += poly({c[0], c[3], c[2], c[1]}) + poly({c[4], c[5], c[6], c[7]}) + poly({c[0], c[1], c[5], c[4]}) +
+         poly({c[1], c[2], c[6], c[5]}) + poly({c[2], c[3], c[7], c[6]}) + poly({c[3], c[0], c[4], c[7]});
+    s += "</gml:CompositeSurface></gml:exterior></gml:Solid></bldg:lod1Solid></bldg:Building></core:cityObjectMember></core:CityModel>\n";
+    writeBytes(dir.file("lod1.gml"), s);
+    MeshFileInfo info;
+    const Mesh m = readMesh(dir.file("lod1.gml"), &info);
+    EXPECT_EQ(info.format, "CityGML 2.0 (LoD1)");
+    ASSERT_EQ(m.faces.size(), 6u);
+    const auto counts = labelCounts(m);
+    EXPECT_EQ(counts.at("WallSurface"), 4);
+    EXPECT_EQ(counts.at("RoofSurface"), 1);
+    EXPECT_EQ(counts.at("GroundSurface"), 1);
+    EXPECT_FALSE(info.notes.empty());  // says the labels were inferred
+}
+
 TEST(CityGml, MalformedAndNotCityGml) {
     TempDir dir;
     std::string bad = boxGml();
@@ -138,6 +162,11 @@ TEST(CityGml, TumMainBuildingLod2) {
         for (std::size_t i = 0; i < idx.size(); ++i) n += glm::cross(m.vertices[idx[i]], m.vertices[idx[(i + 1) % idx.size()]]);
         EXPECT_LT(std::abs(glm::normalize(n).z), 0.1) << f;
     }
+    // Merging coplanar faces joins split walls but keeps every label's surfaces apart.
+    const Mesh merged = mergeCoplanarFaces(m, 1.0, 0.01);
+    EXPECT_LT(merged.faces.size(), m.faces.size());
+    EXPECT_EQ(labelCounts(merged).at("RoofSurface"), 20);
+    EXPECT_EQ(labelCounts(merged).at("GroundSurface"), 1);
     // Writing and reading back through OBJ keeps faces, labels and world coordinates.
     TempDir dir;
     writeMesh(dir.file("tum.obj"), m);
