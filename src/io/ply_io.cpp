@@ -8,6 +8,7 @@
 #include "model/atomic_file.h"
 
 #include <bit>
+#include <map>
 #include <optional>
 
 namespace fenestra::io_detail {
@@ -64,6 +65,7 @@ struct PlyHeader {
     std::vector<PlyElement> elements;
     std::size_t dataOffset = 0;
     std::size_t dataLine = 1;  // 1-based line number of the first line after end_header
+    std::vector<std::string> comments;  // text after "comment "
 };
 
 std::vector<std::string_view> splitWords(std::string_view line) {
@@ -92,7 +94,14 @@ PlyHeader parseHeader(const std::string& path, std::string_view data) {
         ++line;
         pos = eol == std::string_view::npos ? data.size() : eol + 1;
         const auto w = splitWords(text);
-        if (w.empty() || w[0] == "comment" || w[0] == "obj_info") continue;
+        if (!w.empty() && w[0] == "comment") {
+            const auto at = text.find("comment") + 7;
+            std::string c(text.substr(std::min(at + 1, text.size())));
+            while (!c.empty() && (c.back() == '\r' || c.back() == ' ')) c.pop_back();
+            h.comments.push_back(std::move(c));
+            continue;
+        }
+        if (w.empty() || w[0] == "obj_info") continue;
         if (line == 1) continue;  // "ply"
         const std::string where = lineWhere(line);
         if (w[0] == "format") {
@@ -552,17 +561,39 @@ Mesh readPlyMesh(const std::string& path, MeshFileInfo& info) {
                 });
                 sawVertex = true;
             } else if (e.name == "face") {
-                int li = -1, k = 0;
+                int li = -1, k = 0, labelSlot = -1, ks = 0;
                 for (const auto& p : e.props) {
-                    if (!p.isList) continue;
+                    if (!p.isList) {
+                        if (p.name == "fenestra_label") labelSlot = ks;
+                        ++ks;
+                        continue;
+                    }
                     if (p.name == "vertex_indices" || p.name == "vertex_index") li = k;
                     ++k;
                 }
+                // Face labels written by writePlyMesh: "comment fenestra_label <id> <name>" lines.
+                std::vector<std::string> labelNames;
+                for (const auto& c : h.comments) {
+                    if (!c.starts_with("fenestra_label ")) continue;
+                    std::size_t id = 0;
+                    const char* b = c.data() + 15;
+                    const auto r = std::from_chars(b, c.data() + c.size(), id);
+                    if (r.ec != std::errc() || id > 100000 || r.ptr >= c.data() + c.size()) continue;
+                    if (labelNames.size() <= id) labelNames.resize(id + 1);
+                    labelNames[id] = std::string(r.ptr + 1, c.data() + c.size());
+                }
+                if (labelSlot < 0) labelNames.clear();
                 if (li < 0) throw ParseError(path, "", "PLY face element has no vertex_indices list");
                 if (!sawVertex) throw ParseError(path, "", "PLY face element comes before the vertex element");
                 mesh.faces.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(e.count, data.size())));
-                readElement(cursor, e, [&](std::uint64_t i, const auto&, const std::vector<std::vector<double>>& lists) {
+                readElement(cursor, e, [&](std::uint64_t i, const std::vector<double>& scalars, const std::vector<std::vector<double>>& lists) {
                     const auto& idx = lists[li];
+                    if (!labelNames.empty()) {
+                        const double id = scalars[labelSlot];
+                        mesh.faceLabels.push_back(id >= 0 && id < static_cast<double>(labelNames.size())
+                                                      ? labelNames[static_cast<std::size_t>(id)]
+                                                      : std::string());
+                    }
                     if (idx.size() < 3)
                         throw ParseError(path, cursor.where(), "face " + std::to_string(i) + " has fewer than 3 vertices");
                     std::vector<std::uint32_t> f;
@@ -682,8 +713,29 @@ void writePlyMesh(const std::string& path, const Mesh& mesh) {
     std::string out = "ply\nformat binary_little_endian 1.0\ncomment written by Fenestra\n";
     out += "element vertex " + std::to_string(mesh.vertices.size()) + "\n";
     out += "property double x\nproperty double y\nproperty double z\n";
+    // Face labels as an int property plus comment lines naming each id (other readers ignore both).
+    const bool labels = !mesh.faces.empty() && mesh.faceLabels.size() == mesh.faces.size();
+    std::vector<std::string> names;
+    std::vector<std::int32_t> labelIds;
+    if (labels) {
+        std::map<std::string, std::int32_t> ids;
+        for (const auto& l : mesh.faceLabels) {
+            const auto it = ids.emplace(l, static_cast<std::int32_t>(names.size()));
+            if (it.second) names.push_back(l);
+            labelIds.push_back(it.first->second);
+        }
+        std::string comments;
+        for (std::size_t k = 0; k < names.size(); ++k) {
+            std::string n = names[k];
+            for (char& c : n)
+                if (c == '\n' || c == '\r') c = ' ';
+            comments += "comment fenestra_label " + std::to_string(k) + " " + n + "\n";
+        }
+        out.insert(out.find("element vertex"), comments);
+    }
     out += "element face " + std::to_string(mesh.faces.size()) + "\n";
     out += wide ? "property list int int vertex_indices\n" : "property list uchar int vertex_indices\n";
+    if (labels) out += "property int fenestra_label\n";
     out += "end_header\n";
     for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
         const glm::dvec3 w = mesh.world(static_cast<std::uint32_t>(v));
@@ -697,6 +749,7 @@ void writePlyMesh(const std::string& path, const Mesh& mesh) {
         else
             put(out, static_cast<std::uint8_t>(f.size()));
         for (auto i : f) put(out, static_cast<std::int32_t>(i));
+        if (labels) put(out, labelIds[static_cast<std::size_t>(&f - mesh.faces.data())]);
     }
     writeFileAtomically(path, out);
 }

@@ -51,6 +51,9 @@ TEST(MeshIo, RoundTripsThroughObjOffAndPlyKeepWorldCoordinates) {
     }
     const Mesh obj = readMesh(dir.file("box.obj"));
     EXPECT_EQ(obj.faceLabels, m.faceLabels);  // labels travel as OBJ groups
+    const Mesh ply = readMesh(dir.file("box.ply"));
+    EXPECT_EQ(ply.faceLabels, m.faceLabels);  // and as a PLY face property named by comments
+    EXPECT_TRUE(readMesh(dir.file("box.off")).faceLabels.empty());  // OFF has no place for them
 }
 
 TEST(MeshIo, ObjPolygonsAndAsciiPly) {
