@@ -7,3 +7,6 @@ target_link_libraries(fenestra_algo
   PUBLIC fenestra_model
   PRIVATE ${OpenCV_LIBS} Eigen3::Eigen Threads::Threads)
 fenestra_target_warnings(fenestra_algo)
+# CGAL (header-only; alpha shapes of the LiDAR pipeline) stays private: only *_cgal.cpp include it.
+find_package(CGAL REQUIRED)
+target_link_libraries(fenestra_algo PRIVATE CGAL::CGAL)

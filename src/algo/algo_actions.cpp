@@ -2,6 +2,7 @@
 
 #include "algo/auto_split.h"
 #include "algo/facade_export.h"
+#include "algo/lidar/lidar_actions.h"
 #include "algo/meta_image.h"
 #include "model/error.h"
 
@@ -114,6 +115,7 @@ ActionRegistry makeStandardActions(std::shared_ptr<ImageCache> images) {
     ActionRegistry r;
     registerModelActions(r);
     registerAlgoActions(r, std::move(images));
+    lidar::registerLidarActions(r);
     return r;
 }
 

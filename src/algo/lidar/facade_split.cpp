@@ -1,0 +1,450 @@
+#include "algo/lidar/facade_split.h"
+
+#include "algo/lidar/alpha_shape.h"
+#include "model/error.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+namespace fenestra::lidar {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+double cross(const glm::dvec2& o, const glm::dvec2& a, const glm::dvec2& b) {
+    return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+}
+
+// Andrew's monotone chain; counter-clockwise, no repeated first point.
+std::vector<glm::dvec2> convexHull(std::vector<glm::dvec2> p) {
+    std::sort(p.begin(), p.end(), [](const glm::dvec2& a, const glm::dvec2& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+    p.erase(std::unique(p.begin(), p.end()), p.end());
+    if (p.size() < 3) return p;
+    std::vector<glm::dvec2> h(2 * p.size());
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+        h[k++] = p[i];
+    }
+    for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+        while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
+        h[k++] = p[i - 1];
+    }
+    h.resize(k - 1);
+    return h;
+}
+
+double segmentDistance(const glm::dvec2& p, const glm::dvec2& a, const glm::dvec2& b) {
+    const glm::dvec2 ab = b - a;
+    const double len2 = glm::dot(ab, ab);
+    const double t = len2 > 0 ? std::clamp(glm::dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
+    return glm::length(p - (a + t * ab));
+}
+
+// Occupancy grid of one floor band: cell intensity = number of points (Section 4.2.2).
+struct FloorGrid {
+    int cols = 0, rows = 0;
+    std::vector<int> count;
+    int at(int c, int r) const { return count[static_cast<std::size_t>(r) * cols + c]; }
+};
+
+FloorGrid floorGrid(const std::vector<glm::dvec2>& pts, double width, double y0, double y1, double cell) {
+    FloorGrid g;
+    g.cols = std::max(1, static_cast<int>(std::ceil(width / cell)));
+    g.rows = std::max(1, static_cast<int>(std::ceil((y1 - y0) / cell)));
+    g.count.assign(static_cast<std::size_t>(g.cols) * g.rows, 0);
+    for (const glm::dvec2& p : pts) {
+        if (p.y < y0 || p.y >= y1 || p.x < 0 || p.x >= width) continue;
+        const int c = std::min(g.cols - 1, static_cast<int>(p.x / cell));
+        const int r = std::min(g.rows - 1, static_cast<int>((p.y - y0) / cell));
+        ++g.count[static_cast<std::size_t>(r) * g.cols + c];
+    }
+    return g;
+}
+
+// Translation-only alignment in y of b onto a (the paper's restricted ICP): the row shift of b, within
+// ±maxShift rows, that maximises the number of cells occupied in both; the compared window is the
+// lower min(rows) rows of a.
+int alignRows(const FloorGrid& a, const FloorGrid& b, int maxShift) {
+    const int rows = std::min(a.rows, b.rows);
+    int best = 0;
+    long bestScore = -1;
+    for (int s = -maxShift; s <= maxShift; ++s) {
+        long score = 0;
+        for (int r = 0; r < rows; ++r) {
+            const int rb = r + s;
+            if (rb < 0 || rb >= b.rows) continue;
+            for (int c = 0; c < a.cols; ++c) score += (a.at(c, r) > 0 && b.at(c, rb) > 0);
+        }
+        if (score > bestScore || (score == bestScore && std::abs(s) < std::abs(best))) {
+            bestScore = score;
+            best = s;
+        }
+    }
+    return best;
+}
+
+double pairMutualInformation(const FloorGrid& a, const FloorGrid& b, int shift) {
+    const int rows = std::min(a.rows, b.rows);
+    std::vector<int> va, vb;
+    va.reserve(static_cast<std::size_t>(rows) * a.cols);
+    vb.reserve(va.capacity());
+    for (int r = 0; r < rows; ++r) {
+        const int rb = r + shift;
+        for (int c = 0; c < a.cols; ++c) {
+            va.push_back(a.at(c, r));
+            vb.push_back(rb >= 0 && rb < b.rows ? b.at(c, rb) : 0);
+        }
+    }
+    return mutualInformation(va, vb);
+}
+
+std::vector<Opening2D> tileOpenings(const std::vector<glm::dvec2>& boundary, double y0, double y1, const std::vector<double>& columns,
+                                    double width) {
+    std::vector<double> edges{0.0};
+    edges.insert(edges.end(), columns.begin(), columns.end());
+    edges.push_back(width);
+    std::vector<Opening2D> out;
+    for (std::size_t j = 0; j + 1 < edges.size(); ++j) {
+        std::vector<double> xs, ys;
+        for (const glm::dvec2& p : boundary)
+            if (p.y >= y0 && p.y < y1 && p.x >= edges[j] && p.x < edges[j + 1]) {
+                xs.push_back(p.x);
+                ys.push_back(p.y);
+            }
+        if (xs.size() < 8) continue;
+        // Percentiles instead of min/max: a stray boundary point must not stretch the opening.
+        auto pct = [](std::vector<double>& v, double q) {
+            const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5));
+            std::nth_element(v.begin(), v.begin() + static_cast<long>(i), v.end());
+            return v[i];
+        };
+        Opening2D o;
+        o.x0 = pct(xs, 0.02);
+        o.x1 = pct(xs, 0.98);
+        o.y0 = pct(ys, 0.02);
+        o.y1 = pct(ys, 0.98);
+        if (o.x1 - o.x0 > 0.1 && o.y1 - o.y0 > 0.1) out.push_back(o);
+    }
+    return out;
+}
+
+}  // namespace
+
+const char* toString(FloorKind k) {
+    switch (k) {
+        case FloorKind::Ground: return "ground";
+        case FloorKind::Top: return "top";
+        default: return "regular";
+    }
+}
+
+double estimateSpacing(const std::vector<glm::dvec2>& points) {
+    if (points.empty()) return 0.0;
+    const double cell = 0.25;
+    double x0 = std::numeric_limits<double>::max(), y0 = x0, x1 = -x0, y1 = -x0;
+    for (const auto& p : points) {
+        x0 = std::min(x0, p.x);
+        y0 = std::min(y0, p.y);
+        x1 = std::max(x1, p.x);
+        y1 = std::max(y1, p.y);
+    }
+    const int cols = static_cast<int>((x1 - x0) / cell) + 1, rows = static_cast<int>((y1 - y0) / cell) + 1;
+    std::vector<std::uint8_t> occ(static_cast<std::size_t>(cols) * rows, 0);
+    for (const auto& p : points)
+        occ[static_cast<std::size_t>((p.y - y0) / cell) * cols + static_cast<std::size_t>((p.x - x0) / cell)] = 1;
+    const double area = std::accumulate(occ.begin(), occ.end(), 0.0) * cell * cell;
+    return std::sqrt(area / static_cast<double>(points.size()));
+}
+
+std::vector<double> horizontalSplittingFunction(const std::vector<double>& ys, double h, double y0, double step, std::size_t count) {
+    // Eq. 1 as a histogram convolved with the weight 1 − |d|/h over |d| <= h/2: O(n + count·h/step).
+    std::vector<double> hist(count, 0.0), f(count, 0.0);
+    for (double y : ys) {
+        const long i = std::lround((y - y0) / step);
+        if (i >= 0 && i < static_cast<long>(count)) hist[static_cast<std::size_t>(i)] += 1.0;
+    }
+    const long half = static_cast<long>(std::floor(h / 2 / step + 1e-9));
+    std::vector<double> kernel(static_cast<std::size_t>(2 * half + 1));
+    for (long k = -half; k <= half; ++k) kernel[static_cast<std::size_t>(k + half)] = 1.0 - std::abs(k * step) / h;
+    for (std::size_t i = 0; i < count; ++i) {
+        if (hist[i] == 0.0) continue;
+        const long lo = std::max(0L, static_cast<long>(i) - half), hi = std::min(static_cast<long>(count) - 1, static_cast<long>(i) + half);
+        for (long j = lo; j <= hi; ++j) f[static_cast<std::size_t>(j)] += hist[i] * kernel[static_cast<std::size_t>(j - static_cast<long>(i) + half)];
+    }
+    return f;
+}
+
+std::vector<std::uint8_t> verticalSplittingFunction(const std::vector<double>& xs, double w, double x0, double step, std::size_t count) {
+    // Eq. 2: every weight inside the window is positive, so F = 1 exactly where a point lies within w/2.
+    std::vector<int> diff(count + 1, 0);
+    for (double x : xs) {
+        const long lo = std::max(0L, static_cast<long>(std::ceil((x - w / 2 - x0) / step - 1e-9)));
+        const long hi = std::min(static_cast<long>(count) - 1, static_cast<long>(std::floor((x + w / 2 - x0) / step + 1e-9)));
+        if (lo > hi) continue;
+        ++diff[static_cast<std::size_t>(lo)];
+        --diff[static_cast<std::size_t>(hi + 1)];
+    }
+    std::vector<std::uint8_t> f(count, 0);
+    int run = 0;
+    for (std::size_t i = 0; i < count; ++i) {
+        run += diff[i];
+        f[i] = run > 0;
+    }
+    return f;
+}
+
+std::vector<double> localMinima(const std::vector<double>& f, double x0, double step) {
+    std::vector<double> out;
+    std::size_t i = 1;
+    while (i + 1 < f.size()) {
+        if (f[i] < f[i - 1]) {
+            std::size_t j = i;
+            while (j + 1 < f.size() && f[j + 1] == f[i]) ++j;
+            if (j + 1 < f.size() && f[j + 1] > f[i]) out.push_back(x0 + step * (static_cast<double>(i + j) / 2.0));
+            i = j + 1;
+        } else {
+            ++i;
+        }
+    }
+    return out;
+}
+
+double gapCentre(const std::vector<double>& hist, std::size_t i, std::size_t radius, double fraction, double x0, double step) {
+    if (hist.empty()) return x0;
+    i = std::min(i, hist.size() - 1);
+    const std::size_t lo = i > radius ? i - radius : 0, hi = std::min(hist.size() - 1, i + radius);
+    const double peak = *std::max_element(hist.begin() + static_cast<long>(lo), hist.begin() + static_cast<long>(hi) + 1);
+    const double limit = fraction * peak;
+    std::size_t bestA = i, bestLen = 0;
+    for (std::size_t k = lo; k <= hi;) {
+        if (hist[k] > limit) {
+            ++k;
+            continue;
+        }
+        std::size_t e = k;
+        while (e + 1 <= hi && hist[e + 1] <= limit) ++e;
+        if (e - k + 1 > bestLen) {
+            bestLen = e - k + 1;
+            bestA = k;
+        }
+        k = e + 1;
+    }
+    if (bestLen == 0) return x0 + step * static_cast<double>(i);
+    return x0 + step * (static_cast<double>(bestA) + static_cast<double>(bestLen - 1) / 2.0);
+}
+
+std::vector<double> zeroIntervalMedians(const std::vector<std::uint8_t>& f, double x0, double step) {
+    std::vector<double> out;
+    std::size_t i = 0;
+    while (i < f.size() && f[i] == 0) ++i;  // leading zeros: not between transitions
+    while (i < f.size()) {
+        if (f[i] == 1) {
+            ++i;
+            continue;
+        }
+        std::size_t j = i;
+        while (j < f.size() && f[j] == 0) ++j;
+        if (j < f.size()) out.push_back(x0 + step * (static_cast<double>(i + j - 1) / 2.0));  // 0→1 found
+        i = j;
+    }
+    return out;
+}
+
+double mutualInformation(const std::vector<int>& a, const std::vector<int>& b) {
+    if (a.size() != b.size() || a.empty()) return 0.0;
+    // Intensities 0 … largest value of both grids (Section 4.2.2); above 63 they are binned so dense
+    // scans do not make the joint histogram quadratic in the point count.
+    const int maxV = std::max(*std::max_element(a.begin(), a.end()), *std::max_element(b.begin(), b.end()));
+    const int bins = std::min(maxV, 63) + 1;
+    auto bin = [&](int v) { return maxV < 64 ? v : static_cast<int>(static_cast<long>(v) * 63 / maxV); };
+    std::vector<double> joint(static_cast<std::size_t>(bins) * bins, 0.0), pa(bins, 0.0), pb(bins, 0.0);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        const int x = bin(a[i]), y = bin(b[i]);
+        joint[static_cast<std::size_t>(x) * bins + y] += 1;
+        pa[x] += 1;
+        pb[y] += 1;
+    }
+    const double n = static_cast<double>(a.size());
+    double mi = 0.0;
+    for (int x = 0; x < bins; ++x)
+        for (int y = 0; y < bins; ++y) {
+            const double pxy = joint[static_cast<std::size_t>(x) * bins + y] / n;
+            if (pxy > 0) mi += pxy * std::log(pxy / ((pa[x] / n) * (pb[y] / n)));
+        }
+    return mi;
+}
+
+FacadeGrid splitFacade(const std::vector<glm::dvec2>& points, double width, double height, const SplitParams& p) {
+    if (!(p.h > 0) || !(p.w > 0) || !(p.sampleStep > 0) || !(p.gridCell > 0) || p.alpha < 0 || p.hullDistance < 0)
+        throw InvalidArgumentError("façade split: h, w, the sample step and the grid cell must be positive, alpha and d not negative");
+    if (!(width > 0) || !(height > 0)) throw InvalidArgumentError("façade split: the wall rectangle is empty");
+    if (points.size() < 10) throw InvalidArgumentError("façade split: the wall has only " + std::to_string(points.size()) + " points");
+    FacadeGrid g;
+    g.width = width;
+    g.height = height;
+
+    // ---- boundary points (alpha shape minus those near the convex hull) ----
+    auto t = Clock::now();
+    g.spacing = estimateSpacing(points);
+    g.alpha = p.alpha > 0 ? p.alpha : std::max(0.05, 2.0 * g.spacing);
+    // One point per alpha/2 cell: the alpha disc cannot slip between such points, so the holes the
+    // alpha shape sees are unchanged, while dense scans (4.7 M points) shrink to what the wall area
+    // needs — the Delaunay triangulation dominates otherwise.
+    std::vector<glm::dvec2> thin;
+    {
+        const double cell = g.alpha / 2;
+        double x0 = std::numeric_limits<double>::max(), y0 = x0, x1 = -x0, y1 = -x0;
+        for (const auto& q : points) {
+            x0 = std::min(x0, q.x);
+            y0 = std::min(y0, q.y);
+            x1 = std::max(x1, q.x);
+            y1 = std::max(y1, q.y);
+        }
+        const std::size_t cols = static_cast<std::size_t>((x1 - x0) / cell) + 1, rows = static_cast<std::size_t>((y1 - y0) / cell) + 1;
+        if (cols * rows < 64u * 1024 * 1024) {
+            std::vector<std::uint8_t> taken(cols * rows, 0);
+            for (const auto& q : points) {
+                const std::size_t k = static_cast<std::size_t>((q.y - y0) / cell) * cols + static_cast<std::size_t>((q.x - x0) / cell);
+                if (!taken[k]) {
+                    taken[k] = 1;
+                    thin.push_back(q);
+                }
+            }
+        } else {
+            thin = points;
+        }
+    }
+    const std::vector<std::uint32_t> bidx = alphaShapeBoundary(thin, g.alpha);
+    const std::vector<glm::dvec2> hull = convexHull(thin);
+    for (std::uint32_t i : bidx) {
+        const glm::dvec2& q = thin[i];
+        double d = std::numeric_limits<double>::max();
+        for (std::size_t k = 0; k < hull.size(); ++k) d = std::min(d, segmentDistance(q, hull[k], hull[(k + 1) % hull.size()]));
+        if (d > p.hullDistance) g.boundary.push_back(q);
+    }
+    g.ms.boundary = msSince(t);
+
+    // ---- horizontal splitting: floors ----
+    t = Clock::now();
+    const std::size_t ny = static_cast<std::size_t>(std::floor(height / p.sampleStep)) + 1;
+    std::vector<double> ys;
+    ys.reserve(g.boundary.size());
+    for (const auto& q : g.boundary) ys.push_back(q.y);
+    g.functions.step = p.sampleStep;
+    g.functions.horizontal = horizontalSplittingFunction(ys, p.h, 0.0, p.sampleStep, ny);
+    g.functions.minima = localMinima(g.functions.horizontal, 0.0, p.sampleStep);
+    {
+        // Slices under minFloorHeight are meaningless: deepest minima first, a line is kept only if
+        // it stays minFloorHeight away from the wall's bottom and top and from every kept line.
+        std::vector<double> cand = g.functions.minima;
+        auto value = [&](double y) { return g.functions.horizontal[static_cast<std::size_t>(std::lround(y / p.sampleStep))]; };
+        std::stable_sort(cand.begin(), cand.end(), [&](double a, double b) { return value(a) < value(b); });
+        for (double y : cand) {
+            if (y < p.minFloorHeight || height - y < p.minFloorHeight) continue;
+            bool ok = true;
+            for (double k : g.floorLines) ok = ok && std::abs(k - y) >= p.minFloorHeight;
+            if (ok) g.floorLines.push_back(y);
+        }
+        if (p.gapCentre) {
+            std::vector<double> hist(ny, 0.0);
+            for (double y : ys) {
+                const long k = std::lround(y / p.sampleStep);
+                if (k >= 0 && k < static_cast<long>(ny)) hist[static_cast<std::size_t>(k)] += 1.0;
+            }
+            const std::size_t radius = static_cast<std::size_t>(std::lround(p.h / 2 / p.sampleStep));
+            for (double& y : g.floorLines)
+                y = gapCentre(hist, static_cast<std::size_t>(std::lround(y / p.sampleStep)), radius, p.gapFraction, 0.0, p.sampleStep);
+        }
+        std::sort(g.floorLines.begin(), g.floorLines.end());
+    }
+    std::vector<double> edges{0.0};
+    edges.insert(edges.end(), g.floorLines.begin(), g.floorLines.end());
+    edges.push_back(height);
+    const int nf = static_cast<int>(edges.size()) - 1;
+    g.floors.resize(static_cast<std::size_t>(nf));
+    for (int i = 0; i < nf; ++i) {
+        g.floors[i].bottom = edges[i];
+        g.floors[i].top = edges[i + 1];
+    }
+    if (p.groundFloor && nf > 1) g.floors.front().kind = FloorKind::Ground;
+    if (p.topFloor && nf > 1) g.floors.back().kind = FloorKind::Top;
+    g.ms.horizontal = msSince(t);
+
+    // ---- floor confidence: Sim (mutual information with the neighbours) + Coverage ----
+    t = Clock::now();
+    std::vector<FloorGrid> grids;
+    for (const FloorRow& f : g.floors) grids.push_back(floorGrid(points, width, f.bottom, f.top, p.gridCell));
+    const int maxShift = static_cast<int>(std::lround(0.5 / p.gridCell));
+    std::vector<double> mi(static_cast<std::size_t>(std::max(0, nf - 1)), 0.0);
+    for (int i = 0; i + 1 < nf; ++i) mi[i] = pairMutualInformation(grids[i], grids[i + 1], alignRows(grids[i], grids[i + 1], maxShift));
+    double maxSim = 0, maxCov = 0;
+    for (int i = 0; i < nf; ++i) {
+        FloorRow& f = g.floors[i];
+        double s = 0;
+        int n = 0;
+        if (i > 0) s += mi[i - 1], ++n;
+        if (i + 1 < nf) s += mi[i], ++n;
+        f.sim = n ? s / n : 0.0;
+        const long occupied = std::count_if(grids[i].count.begin(), grids[i].count.end(), [](int c) { return c > 0; });
+        f.coverage = static_cast<double>(occupied) / static_cast<double>(grids[i].count.size());
+        f.size = static_cast<double>(occupied) * p.gridCell * p.gridCell;
+        maxSim = std::max(maxSim, f.sim);
+        maxCov = std::max(maxCov, f.coverage);
+    }
+    for (FloorRow& f : g.floors) {
+        f.sim = maxSim > 0 ? f.sim / maxSim : 0.0;
+        f.coverage = maxCov > 0 ? f.coverage / maxCov : 0.0;
+        f.confidence = f.sim + f.coverage;
+    }
+    for (int i = 0; i < nf; ++i)
+        if (g.floors[i].kind == FloorKind::Regular && (g.confidentFloor < 0 || g.floors[i].confidence > g.floors[g.confidentFloor].confidence))
+            g.confidentFloor = i;
+    g.ms.confidence = msSince(t);
+
+    // ---- vertical splitting on the confident floor, extended over the wall ----
+    t = Clock::now();
+    const std::size_t nx = static_cast<std::size_t>(std::floor(width / p.sampleStep)) + 1;
+    auto columnsOf = [&](const FloorRow& f, std::vector<std::uint8_t>* keep) {
+        std::vector<double> xs;
+        for (const auto& q : g.boundary)
+            if (q.y >= f.bottom && q.y < f.top) xs.push_back(q.x);
+        std::vector<std::uint8_t> fv = verticalSplittingFunction(xs, p.w, 0.0, p.sampleStep, nx);
+        std::vector<double> lines = zeroIntervalMedians(fv, 0.0, p.sampleStep);
+        if (keep) *keep = std::move(fv);
+        return lines;
+    };
+    if (g.confidentFloor >= 0) g.columnLines = columnsOf(g.floors[g.confidentFloor], &g.functions.vertical);
+    for (FloorRow& f : g.floors) {
+        f.columnLines = f.kind == FloorKind::Regular ? g.columnLines : columnsOf(f, nullptr);
+        f.openings = tileOpenings(g.boundary, f.bottom, f.top, f.columnLines, width);
+    }
+    g.ms.vertical = msSince(t);
+
+    // ---- floor replication: occluded or sparse floors become copies of the confident one ----
+    if (p.replicate && g.confidentFloor >= 0) {
+        const FloorRow& conf = g.floors[g.confidentFloor];
+        for (int i = 0; i < nf; ++i) {
+            FloorRow& f = g.floors[i];
+            if (i == g.confidentFloor || f.kind != FloorKind::Regular || f.size >= p.replicateBelow * conf.size) continue;
+            // Translate by the floor offset, refined by the same y alignment used for Sim.
+            const double dy = (f.bottom - conf.bottom) + alignRows(grids[g.confidentFloor], grids[i], maxShift) * p.gridCell;
+            f.openings.clear();
+            for (Opening2D o : conf.openings) {
+                o.y0 = std::clamp(o.y0 + dy, f.bottom, f.top);
+                o.y1 = std::clamp(o.y1 + dy, f.bottom, f.top);
+                o.replicated = true;
+                if (o.y1 > o.y0) f.openings.push_back(o);
+            }
+            f.columnLines = conf.columnLines;
+            f.replicated = true;
+        }
+    }
+    return g;
+}
+
+}  // namespace fenestra::lidar

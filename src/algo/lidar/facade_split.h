@@ -1,0 +1,109 @@
+#pragma once
+// Façade splitting of one mapped wall (Peethambaran & Wang 2017, Section 4.2): boundary points by
+// alpha shapes minus those near the convex hull, the horizontal real-valued splitting function
+// F(L_H) (Eq. 1) with its local minima as floor lines, the vertical binary function F(L_V) (Eq. 2)
+// with the medians of its interior zero intervals as column lines, floor confidence
+// Conf = Sim + Coverage (Eq. 3, mutual information of 5 cm occupancy grids, Eq. 4), floor
+// replication and the façade grid FG with ground-/top-floor flags.
+//
+// All coordinates are metres in the wall's 2-D frame (wall_mapping.h): x along the wall from the
+// face's left edge, y up from its bottom edge; the face rectangle is [0, width] × [0, height].
+
+#include <glm/glm.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace fenestra::lidar {
+
+struct SplitParams {
+    double h = 2.0;          // Eq. 1 weight window (metres between adjacent elements vertically)
+    double w = 0.3;          // Eq. 2 window (metres between adjacent elements horizontally)
+    double alpha = 0.0;      // alpha-shape radius in metres; 0 = from the point spacing (2 × spacing, ≥ 0.05)
+    double hullDistance = 0.5;    // d: boundary points this close to the convex hull are dropped
+    double sampleStep = 0.01;     // sweep step of both functions
+    double minFloorHeight = 2.0;  // slices thinner than this are not floors
+    double gridCell = 0.05;       // occupancy grid for Sim and Coverage
+    double replicateBelow = 0.7;  // floors smaller than this share of the confident floor are replaced
+    bool groundFloor = false;     // model the lowest floor separately (own column lines, kind "ground")
+    bool topFloor = false;        // the same for the highest floor
+    bool replicate = true;        // floor replication on/off (off: for comparisons)
+    /// Move each accepted minimum of F(L_H) to the middle of the emptiest stretch of boundary points
+    /// within ±h/2 of it (the longest run of 1 cm bins holding at most gapFraction of the fullest
+    /// bin there). Eq. 1's window is cut off at h/2, so when h exceeds the gap between element rows
+    /// F has TWO dips, one where each neighbouring row's edge leaves the window, and the plain minimum
+    /// is off the gap's middle by up to (h − gap)/2 (docs/lidar_facade_split.md has the numbers).
+    /// The minimum still chooses WHICH gap. false = the paper as written.
+    bool gapCentre = true;
+    double gapFraction = 0.05;
+};
+
+/// A detected opening (window or door) of a tile: the bounding box of the tile's boundary cluster.
+struct Opening2D {
+    double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    bool replicated = false;  // copied from the confident floor
+};
+
+enum class FloorKind { Ground, Regular, Top };
+const char* toString(FloorKind k);
+
+/// One row of FG.
+struct FloorRow {
+    double bottom = 0.0, top = 0.0;
+    std::vector<double> columnLines;  // used on this floor
+    double sim = 0.0, coverage = 0.0;  // normalised to their largest values
+    double confidence = 0.0;           // sim + coverage
+    double size = 0.0;                 // occupied grid cells (scanned area, m²)
+    bool replicated = false;
+    FloorKind kind = FloorKind::Regular;
+    std::vector<Opening2D> openings;  // per tile (column), when the tile holds one
+};
+
+/// The splitting functions as sampled, for plots (Fig. 5 d/f).
+struct SplitFunctions {
+    double y0 = 0.0, x0 = 0.0, step = 0.01;
+    std::vector<double> horizontal;       // F(L_H) at y0 + i·step
+    std::vector<std::uint8_t> vertical;   // F(L_V) of the confident floor at x0 + i·step
+    std::vector<double> minima;           // every local minimum of F(L_H) (before the 2 m rule)
+};
+
+/// The façade grid FG and everything that led to it.
+struct FacadeGrid {
+    double width = 0.0, height = 0.0;
+    double alpha = 0.0;     // used
+    double spacing = 0.0;   // estimated point spacing, metres
+    std::vector<double> floorLines;    // interior horizontal split lines, bottom to top
+    std::vector<double> columnLines;   // of the most confident floor
+    int confidentFloor = -1;
+    std::vector<FloorRow> floors;      // bottom to top
+    std::vector<glm::dvec2> boundary;  // interior boundary points (after the hull-distance rule)
+    SplitFunctions functions;
+    struct Ms {
+        double boundary = 0, horizontal = 0, vertical = 0, confidence = 0;
+    } ms;
+};
+
+/// Splits one wall. `points` are the wall's 2-D points, `width` × `height` the face rectangle.
+/// Throws InvalidArgumentError for bad parameters or fewer than 10 points.
+FacadeGrid splitFacade(const std::vector<glm::dvec2>& points, double width, double height, const SplitParams& params);
+
+// ---- the pieces, exposed for tests and the plot panel ------------------------------------------
+
+/// Point spacing: sqrt(occupied area / points) on a 0.25 m grid.
+double estimateSpacing(const std::vector<glm::dvec2>& points);
+/// Eq. 1 sampled every `step` from y0 over `count` samples.
+std::vector<double> horizontalSplittingFunction(const std::vector<double>& ys, double h, double y0, double step, std::size_t count);
+/// Eq. 2 sampled every `step` from x0 over `count` samples.
+std::vector<std::uint8_t> verticalSplittingFunction(const std::vector<double>& xs, double w, double x0, double step, std::size_t count);
+/// Positions of the strict local minima (plateaus: their centre) of f, interior only.
+std::vector<double> localMinima(const std::vector<double>& f, double x0, double step);
+/// The middle of the longest run of bins of `hist` within [i − radius, i + radius] whose count is at
+/// most fraction · (the largest count there); x0 + step · i when there is no such run.
+double gapCentre(const std::vector<double>& hist, std::size_t i, std::size_t radius, double fraction, double x0, double step);
+/// Medians of the zero intervals of f that lie between a 1→0 and a 0→1 transition.
+std::vector<double> zeroIntervalMedians(const std::vector<std::uint8_t>& f, double x0, double step);
+/// Mutual information (nats) of two equally sized cell-intensity grids (Eq. 4).
+double mutualInformation(const std::vector<int>& a, const std::vector<int>& b);
+
+}  // namespace fenestra::lidar

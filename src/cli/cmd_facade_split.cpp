@@ -1,0 +1,93 @@
+// fenestra-cli facade-split --scan S [--mesh M] [--walls K] [--h 2.0] [--w 0.3] [--alpha A]
+//                           [--ground-floor] [--top-floor] [--no-replicate] --json OUT [--project P.fenestra]
+// The LiDAR façade pipeline of Peethambaran & Wang 2017 (Sections 3, 4.1, 4.2): map the scan onto
+// the coarse model (or a box fitted to the scan's dominant wall planes when --mesh is omitted), split
+// each wall into floors and tiles, replicate occluded floors. Writes OUT as one JSON object
+// {"walls": [...], "ms": {stage: milliseconds}} (docs/lidar_facade_split.md); with --project also a
+// Fenestra project with one façade per wall, its raster PNG beside the project.
+
+#include "algo/lidar/facade_grid_document.h"
+#include "algo/lidar/lidar_pipeline.h"
+#include "cli/cli_command.h"
+#include "io/mesh_io.h"
+#include "io/point_cloud_io.h"
+#include "model/atomic_file.h"
+#include "model/error.h"
+#include "model/project_file.h"
+#include "model/session.h"
+
+#include <nlohmann/json.hpp>
+
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace fenestra::cli {
+namespace {
+
+struct Options {
+    std::string scan, mesh, json, project;
+    int walls = 1;
+    double h = 2.0, w = 0.3, alpha = 0.0;
+    bool ground = false, top = false, noReplicate = false;
+};
+
+int run(const Options& o) {
+    const PointCloud cloud = readPointCloud(o.scan);
+    std::optional<Mesh> mesh;
+    if (!o.mesh.empty()) mesh = mergeCoplanarFaces(readMesh(o.mesh));
+    lidar::PipelineParams p;
+    p.mapping.walls = o.walls;
+    p.split.h = o.h;
+    p.split.w = o.w;
+    p.split.alpha = o.alpha;
+    p.split.groundFloor = o.ground;
+    p.split.topFloor = o.top;
+    p.split.replicate = !o.noReplicate;
+    lidar::PipelineResult result;
+    try {
+        result = lidar::runFacadeSplit(cloud, mesh, p);
+    } catch (const InvalidArgumentError& e) {
+        throw InvalidArgumentError(o.scan + ": " + e.what());
+    }
+    nlohmann::json j = lidar::pipelineToJson(result, cloud.origin);
+    if (!o.project.empty()) {
+        Session session;
+        lidar::addWallFacades(session.undoStack(), result, cloud, o.project, "wall");
+        saveProject(session.document(), o.project);
+        j["project"] = o.project;
+    }
+    writeFileAtomically(o.json, j.dump(1) + "\n");
+    std::cout << o.scan << ": " << cloud.size() << " points, " << result.walls.size() << " wall(s)"
+              << (result.meshFromScan ? " (box fitted to the scan)" : "") << "\n";
+    for (std::size_t i = 0; i < result.walls.size(); ++i) {
+        const auto& g = result.walls[i].grid;
+        std::cout << "  wall " << i << ": " << result.walls[i].wall.points.size() << " points, " << g.floors.size() << " floor(s), "
+                  << g.columnLines.size() << " column line(s), confident floor " << g.confidentFloor << "\n";
+    }
+    std::cout << "  ms: total " << result.ms.at("total") << "\n";
+    return 0;
+}
+
+RunFunction setup(CLI::App& sub) {
+    auto o = std::make_shared<Options>();
+    sub.add_option("--scan", o->scan, "Point cloud (PLY, XYZ/TXT, LAS, PCD)")->required();
+    sub.add_option("--mesh", o->mesh, "Coarse model (OBJ, OFF, PLY, CityGML, CityJSON); default: a box fitted to the scan");
+    sub.add_option("--walls", o->walls, "Number of walls (largest vertical segments) to map")->check(CLI::Range(1, 16));
+    sub.add_option("--h", o->h, "Horizontal splitting window h, metres (Eq. 1)")->check(CLI::PositiveNumber);
+    sub.add_option("--w", o->w, "Vertical splitting window w, metres (Eq. 2)")->check(CLI::PositiveNumber);
+    sub.add_option("--alpha", o->alpha, "Alpha-shape radius, metres (default: from the point spacing)")->check(CLI::NonNegativeNumber);
+    sub.add_flag("--ground-floor", o->ground, "Model the lowest floor separately");
+    sub.add_flag("--top-floor", o->top, "Model the highest floor separately");
+    sub.add_flag("--no-replicate", o->noReplicate, "Do not replace occluded floors by the confident one");
+    sub.add_option("--json", o->json, "Output JSON file")->required();
+    sub.add_option("--project", o->project, "Also write a Fenestra project (one façade per wall, rasters beside it)");
+    return [o] { return run(*o); };
+}
+
+const CliCommandRegistrar reg{"facade-split", "Map a scan onto a coarse model and split each wall into floors and tiles (Peethambaran 2017)",
+                              &setup};
+
+}  // namespace
+}  // namespace fenestra::cli

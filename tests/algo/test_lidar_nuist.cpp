@@ -1,0 +1,116 @@
+// The LiDAR façade split on the real NUIST walls (../shared/data/nuist/building_N/facade_1): no
+// mesh (a box fitted to the wall plane stands in), lines compared with the labelled openings.
+// Truth lines: midway between the edges of adjacent opening columns (column lines) and adjacent
+// opening rows (floor lines) of the labelled window and door point sets, projected into our frame.
+// Prints the RMSD (docs/lidar_facade_split.md quotes it); asserts only what must hold on any wall.
+// Skips when the data folder is absent.
+
+#include "algo/lidar/lidar_pipeline.h"
+#include "io/point_cloud_io.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+using namespace fenestra;
+using namespace fenestra::lidar;
+
+namespace {
+
+struct Box {
+    double x0, x1, y0, y1;
+};
+
+double pct(std::vector<double> v, double q) {
+    const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5));
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(i), v.end());
+    return v[i];
+}
+
+// Intervals merged where they overlap; the lines midway between consecutive merged intervals.
+std::vector<double> gapLines(std::vector<std::pair<double, double>> iv) {
+    std::sort(iv.begin(), iv.end());
+    std::vector<std::pair<double, double>> merged;
+    for (const auto& i : iv) {
+        if (!merged.empty() && i.first <= merged.back().second) merged.back().second = std::max(merged.back().second, i.second);
+        else merged.push_back(i);
+    }
+    std::vector<double> out;
+    for (std::size_t k = 0; k + 1 < merged.size(); ++k) out.push_back(0.5 * (merged[k].second + merged[k + 1].first));
+    return out;
+}
+
+// RMSD of each detected line to its nearest truth line; `matched` counts truth lines with a detected
+// line within 0.5 m.
+double nearestRmsd(const std::vector<double>& ours, const std::vector<double>& truth, int& matched) {
+    double s = 0;
+    matched = 0;
+    for (double t : truth) {
+        double best = 1e9;
+        for (double o : ours) best = std::min(best, std::abs(o - t));
+        if (best < 0.5) {
+            ++matched;
+            s += best * best;
+        }
+    }
+    return matched ? std::sqrt(s / matched) : 0.0;
+}
+
+}  // namespace
+
+TEST(LidarNuist, LinesAgainstLabelledOpenings) {
+    const std::filesystem::path root = std::filesystem::path(FENESTRA_SHARED_DATA) / "nuist";
+    if (!std::filesystem::exists(root)) GTEST_SKIP() << root << " absent";
+    for (const char* b : {"building_1", "building_2"}) {
+        const auto dir = root / b / "facade_1";
+        if (!std::filesystem::exists(dir / "wall_1.txt")) continue;
+        const PointCloud wall = readPointCloud((dir / "wall_1.txt").string());
+        PipelineParams p;
+        const PipelineResult r = runFacadeSplit(wall, std::nullopt, p);
+        ASSERT_EQ(r.walls.size(), 1u);
+        const WallResult& w = r.walls[0];
+        EXPECT_GE(w.grid.floors.size(), 1u);
+        std::vector<Box> boxes;
+        for (const auto& e : std::filesystem::directory_iterator(dir)) {
+            const std::string n = e.path().filename().string();
+            if (n.rfind("windows_", 0) != 0 && n.rfind("door_", 0) != 0) continue;
+            const PointCloud o = readPointCloud(e.path().string());
+            std::vector<double> xs, ys;
+            for (std::size_t i = 0; i < o.size(); ++i) {
+                const glm::dvec3 pw = o.world(i) - wall.origin;
+                const glm::dvec2 q = w.wall.frame.project(pw);
+                xs.push_back(q.x);
+                ys.push_back(q.y);
+            }
+            if (xs.size() < 10) continue;
+            boxes.push_back({pct(xs, 0.01), pct(xs, 0.99), pct(ys, 0.01), pct(ys, 0.99)});
+        }
+        std::vector<std::pair<double, double>> xi, yi;
+        for (const Box& bx : boxes) {
+            xi.push_back({bx.x0, bx.x1});
+            yi.push_back({bx.y0, bx.y1});
+        }
+        const auto tc = gapLines(xi), tf = gapLines(yi);
+        int mc = 0, mf = 0;
+        const double rc = nearestRmsd(w.grid.columnLines, tc, mc), rf = nearestRmsd(w.grid.floorLines, tf, mf);
+        std::printf("[ nuist    ] %s: %zu points on the wall, %zu openings labelled; columns: %zu found, %zu truth, %d matched, RMSD %.3f m; "
+                    "floors: %zu lines found, %zu truth, %d matched, RMSD %.3f m; %.0f ms\n",
+                    b, w.wall.points.size(), boxes.size(), w.grid.columnLines.size(), tc.size(), mc, rc, w.grid.floorLines.size(), tf.size(), mf,
+                    rf, r.ms.at("total"));
+        std::printf("    frame origin %.2f %.2f %.2f u %.3f %.3f %.3f normal %.3f %.3f %.3f, %.2f x %.2f m\n", (wall.origin + w.wall.frame.origin).x,
+                    (wall.origin + w.wall.frame.origin).y, (wall.origin + w.wall.frame.origin).z, w.wall.frame.u.x, w.wall.frame.u.y, w.wall.frame.u.z,
+                    w.wall.frame.normal.x, w.wall.frame.normal.y, w.wall.frame.normal.z, w.wall.frame.width, w.wall.frame.height);
+        std::printf("    ours: columns");
+        for (double c : w.grid.columnLines) std::printf(" %.2f", c);
+        std::printf("; floors");
+        for (double f : w.grid.floorLines) std::printf(" %.2f", f);
+        std::printf("\n    truth: columns");
+        for (double c : tc) std::printf(" %.2f", c);
+        std::printf("; floors");
+        for (double f : tf) std::printf(" %.2f", f);
+        std::printf("\n");
+    }
+}

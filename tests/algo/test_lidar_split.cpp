@@ -1,0 +1,318 @@
+// LiDAR façade pipeline (issue 5, Peethambaran & Wang 2017 Sections 3, 4.1, 4.2) against the
+// synthetic scanner's truth: floors and columns found, split lines within 5 cm RMSD, occluded
+// windows restored by replication, and the document it produces editable.
+
+#include "algo/lidar/alpha_shape.h"
+#include "algo/lidar/facade_grid_document.h"
+#include "algo/lidar/facade_split.h"
+#include "algo/lidar/lidar_pipeline.h"
+#include "algo/lidar/wall_mapping.h"
+#include "algo/synth/building_spec.h"
+#include "algo/synth/ground_truth.h"
+#include "model/editing.h"
+#include "model/error.h"
+#include "model/project_file.h"
+#include "model/session.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+
+using namespace fenestra;
+using namespace fenestra::lidar;
+
+namespace {
+
+// Five 3.2 m floors, windows centred in their floor and in their column, so the truth's floor
+// lines (slab levels) and column lines lie midway between openings — where the splitting functions
+// of Section 4.2 put their lines.
+synth::BuildingSpec gridBuilding() {
+    synth::BuildingSpec b;
+    b.name = "grid";
+    b.width = 24.0;
+    b.depth = 12.0;
+    b.floorHeights = {3.2, 3.2, 3.2, 3.2, 3.2};
+    b.parapet = 0.0;
+    b.walls[0].grid = {6, 1.4, 1.8, 0.7, 0.25, {}, {}};
+    b.walls[1].grid = {3, 1.2, 1.6, 0.8, 0.2, {}, {}};
+    b.walls[2].grid = {6, 1.2, 1.6, 0.8, 0.2, {}, {}};
+    b.walls[3].grid = {3, 1.2, 1.6, 0.8, 0.2, {}, {}};
+    return b;
+}
+
+struct Scan {
+    synth::SynthOutput out;
+    nlohmann::json truth;
+};
+
+Scan makeScan(double sigma, synth::OccluderPreset occ, std::size_t points = 150000, std::uint64_t seed = 1) {
+    synth::SynthSettings s;
+    s.scan.targetPoints = points;
+    s.scan.sigma = sigma;
+    s.scan.seed = seed;
+    s.occluders = occ;
+    Scan sc{synth::synthesize(gridBuilding(), s), {}};
+    sc.truth = nlohmann::json::parse(sc.out.truthJson);
+    return sc;
+}
+
+glm::dvec3 v3(const nlohmann::json& j) { return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()}; }
+
+// Truth lines (wall coordinates of truth wall `w`) expressed in our wall frame, through world space.
+std::vector<double> truthInOurFrame(const Scan& sc, int w, const WallResult& ours, const glm::dvec3& cloudOrigin, bool vertical) {
+    const auto& tw = sc.truth["walls"][w];
+    const glm::dvec3 o = v3(tw["origin"]), u = v3(tw["u"]), v = v3(tw["v"]);
+    std::vector<double> lines;
+    if (vertical) {
+        for (double l : tw["columnLines"]) lines.push_back(glm::dot(o + l * u - (cloudOrigin + ours.wall.frame.origin), ours.wall.frame.u));
+    } else {
+        const auto fl = tw["floorLines"].get<std::vector<double>>();
+        for (std::size_t i = 1; i + 1 < fl.size(); ++i)
+            lines.push_back(glm::dot(o + fl[i] * v - (cloudOrigin + ours.wall.frame.origin), ours.wall.frame.v));
+    }
+    return lines;
+}
+
+// RMSD between two sorted line sets of equal size (asserted by the caller).
+double rmsd(const std::vector<double>& a, const std::vector<double>& b) {
+    double s = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
+    return a.empty() ? 0.0 : std::sqrt(s / static_cast<double>(a.size()));
+}
+
+PipelineResult runOn(const Scan& sc, int walls = 1, bool replicate = true, bool withMesh = true) {
+    PipelineParams p;
+    p.mapping.walls = walls;
+    p.split.replicate = replicate;
+    return runFacadeSplit(sc.out.scan.cloud, withMesh ? std::optional<Mesh>(sc.out.coarse) : std::nullopt, p);
+}
+
+void expectGridMatchesTruth(const Scan& sc, const PipelineResult& r, const char* what) {
+    ASSERT_EQ(r.walls.size(), 1u);
+    const WallResult& w = r.walls[0];
+    EXPECT_NEAR(std::abs(glm::dot(w.wall.frame.normal, v3(sc.truth["walls"][0]["normal"]))), 1.0, 1e-3) << what;
+    const auto tf = truthInOurFrame(sc, 0, w, sc.out.scan.cloud.origin, false);
+    const auto tc = truthInOurFrame(sc, 0, w, sc.out.scan.cloud.origin, true);
+    ASSERT_EQ(w.grid.floorLines.size(), tf.size()) << what << ": every floor found";
+    ASSERT_EQ(w.grid.columnLines.size(), tc.size()) << what << ": every column found";
+    const double rf = rmsd(w.grid.floorLines, tf), rc = rmsd(w.grid.columnLines, tc);
+    std::printf("[ lidar    ] %s: floor lines RMSD %.3f m, column lines RMSD %.3f m, %zu wall points, alpha %.3f\n", what, rf, rc,
+                w.wall.points.size(), w.grid.alpha);
+    for (std::size_t i = 0; i < tf.size(); ++i) std::printf("    floor line %.3f truth %.3f\n", w.grid.floorLines[i], tf[i]);
+    if (getenv("LIDAR_DUMP")) for (std::size_t i = 150; i < 500; i += 5) std::printf("F %.2f %.1f\n", i * 0.01, w.grid.functions.horizontal[i]);
+    EXPECT_LT(rf, 0.05) << what;
+    EXPECT_LT(rc, 0.05) << what;
+}
+
+}  // namespace
+
+// ---- the pieces ------------------------------------------------------------------------------
+
+TEST(LidarSplitFunctions, LocalMinimaAndZeroIntervals) {
+    const std::vector<double> f{3, 2, 1, 1, 1, 2, 3, 2, 0, 4, 4, 5};
+    const auto m = localMinima(f, 0.0, 1.0);
+    ASSERT_EQ(m.size(), 2u);
+    EXPECT_DOUBLE_EQ(m[0], 3.0);  // centre of the plateau 2..4
+    EXPECT_DOUBLE_EQ(m[1], 8.0);
+    const std::vector<std::uint8_t> b{0, 0, 1, 1, 0, 0, 0, 1, 0, 0, 1, 0, 0};
+    const auto z = zeroIntervalMedians(b, 10.0, 0.5);
+    ASSERT_EQ(z.size(), 2u);  // the ends are not between 1→0 and 0→1
+    EXPECT_DOUBLE_EQ(z[0], 10.0 + 0.5 * 5);
+    EXPECT_DOUBLE_EQ(z[1], 10.0 + 0.5 * 8.5);
+}
+
+TEST(LidarSplitFunctions, Equation1And2) {
+    // One point at y = 1: F(L_H) = 1 − |y_L − 1| / h inside ±h/2, 0 outside.
+    const auto f = horizontalSplittingFunction({1.0}, 2.0, 0.0, 0.01, 301);
+    EXPECT_NEAR(f[100], 1.0, 1e-12);
+    EXPECT_NEAR(f[150], 0.75, 1e-12);
+    EXPECT_NEAR(f[200], 0.5, 1e-12);
+    EXPECT_EQ(f[201], 0.0);
+    const auto b = verticalSplittingFunction({1.0}, 0.3, 0.0, 0.01, 301);
+    EXPECT_EQ(b[84], 0);
+    EXPECT_EQ(b[85], 1);
+    EXPECT_EQ(b[115], 1);
+    EXPECT_EQ(b[116], 0);
+}
+
+TEST(LidarSplitFunctions, MutualInformation) {
+    std::vector<int> a, b, c;
+    for (int i = 0; i < 400; ++i) {
+        a.push_back(i % 2);
+        b.push_back(i % 2);
+        c.push_back((i / 2) % 2);
+    }
+    EXPECT_NEAR(mutualInformation(a, b), std::log(2.0), 1e-9);  // identical: MI = entropy
+    EXPECT_NEAR(mutualInformation(a, c), 0.0, 1e-9);            // independent
+}
+
+TEST(LidarAlphaShape, FindsTheHoleOutline) {
+    // A 4 × 4 m grid of points every 5 cm with a 1 × 1 m hole in the middle.
+    std::vector<glm::dvec2> pts;
+    for (int i = 0; i <= 80; ++i)
+        for (int j = 0; j <= 80; ++j) {
+            const double x = i * 0.05, y = j * 0.05;
+            if (x > 1.5 && x < 2.5 && y > 1.5 && y < 2.5) continue;
+            pts.push_back({x + 1e-4 * ((i * 7 + j) % 5), y + 1e-4 * ((i + 3 * j) % 7)});
+        }
+    const auto b = alphaShapeBoundary(pts, 0.1);
+    int hole = 0, outer = 0, other = 0;
+    for (auto i : b) {
+        const glm::dvec2 p = pts[i];
+        const bool nearHole = p.x > 1.4 && p.x < 2.6 && p.y > 1.4 && p.y < 2.6;
+        const bool nearOuter = p.x < 0.06 || p.x > 3.94 || p.y < 0.06 || p.y > 3.94;
+        (nearHole ? hole : nearOuter ? outer : other)++;
+    }
+    EXPECT_GT(hole, 60);   // ~4 × 20 points around the hole
+    EXPECT_GT(outer, 300); // ~4 × 80 on the outline
+    EXPECT_EQ(other, 0);
+    EXPECT_THROW(alphaShapeBoundary(pts, 0.0), InvalidArgumentError);
+}
+
+// ---- synthetic scans -------------------------------------------------------------------------
+
+TEST(LidarFacadeSplit, CleanScanGivesTheTruthGrid) {
+    const Scan sc = makeScan(0.0, synth::OccluderPreset::None);
+    expectGridMatchesTruth(sc, runOn(sc), "sigma 0");
+}
+
+TEST(LidarFacadeSplit, NoisyScansUpTo5cm) {
+    for (double sigma : {0.02, 0.05}) {
+        const Scan sc = makeScan(sigma, synth::OccluderPreset::None, 150000, 7);
+        char what[64];
+        std::snprintf(what, sizeof what, "sigma %.2f", sigma);
+        expectGridMatchesTruth(sc, runOn(sc), what);
+    }
+}
+
+namespace {
+
+struct WindowMatch {
+    int occluded = 0;         // truth windows of wall 0 at least half inside occluded mask cells
+    int occludedFound = 0;    // … matched by a detected opening (IoU > 0.5)
+    int visible = 0, visibleFound = 0;
+    int replicatedUsed = 0;   // matches that came from replication
+};
+
+double iou(double ax0, double ay0, double ax1, double ay1, double bx0, double by0, double bx1, double by1) {
+    const double ix = std::max(0.0, std::min(ax1, bx1) - std::max(ax0, bx0)), iy = std::max(0.0, std::min(ay1, by1) - std::max(ay0, by0));
+    const double inter = ix * iy, uni = (ax1 - ax0) * (ay1 - ay0) + (bx1 - bx0) * (by1 - by0) - inter;
+    return uni > 0 ? inter / uni : 0.0;
+}
+
+WindowMatch matchWindows(const Scan& sc, const PipelineResult& r) {
+    const auto& tw = sc.truth["walls"][0];
+    const WallResult& w = r.walls[0];
+    const glm::dvec3 off = v3(tw["origin"]) - (sc.out.scan.cloud.origin + w.wall.frame.origin);
+    const double dx = glm::dot(off, w.wall.frame.u), dy = glm::dot(off, w.wall.frame.v);
+    const auto& occ = tw["occlusion"];
+    const double cell = occ["cellSize"].get<double>(), H = tw["height"].get<double>();
+    const auto mask = occ["mask"].get<std::vector<std::string>>();
+    auto occluded = [&](double u, double v) {
+        const long c = static_cast<long>(u / cell), row = static_cast<long>((H - v) / cell);
+        if (row < 0 || row >= static_cast<long>(mask.size()) || c < 0 || c >= static_cast<long>(mask[row].size())) return false;
+        return mask[row][c] == '#' || mask[row][c] == '+';
+    };
+    WindowMatch m;
+    for (const auto& win : tw["windows"]) {
+        const double u0 = win["u"], v0 = win["v"], u1 = u0 + win["width"].get<double>(), v1 = v0 + win["height"].get<double>();
+        int in = 0, all = 0;
+        for (double u = u0 + 0.05; u < u1; u += 0.1)
+            for (double v = v0 + 0.05; v < v1; v += 0.1) {
+                ++all;
+                in += occluded(u, v);
+            }
+        const bool isOcc = in * 2 >= all;
+        bool found = false, fromReplica = false;
+        for (const FloorRow& f : w.grid.floors)
+            for (const Opening2D& o : f.openings)
+                if (iou(u0 + dx, v0 + dy, u1 + dx, v1 + dy, o.x0, o.y0, o.x1, o.y1) > 0.5) {
+                    found = true;
+                    fromReplica = fromReplica || o.replicated;
+                }
+        (isOcc ? m.occluded : m.visible)++;
+        if (found) (isOcc ? m.occludedFound : m.visibleFound)++;
+        if (found && isOcc && fromReplica) ++m.replicatedUsed;
+    }
+    return m;
+}
+
+}  // namespace
+
+TEST(LidarFacadeSplit, OccludedWindowsAreRestoredByReplication) {
+    // The paper's Fig. 16: trees and a car hide 25 % of wall 0.
+    const Scan sc = makeScan(0.02, synth::OccluderPreset::Paper, 150000, 3);
+    const double occluded = sc.truth["walls"][0]["occlusion"]["occludedFraction"].get<double>();
+    EXPECT_NEAR(occluded, 0.25, 0.02);
+    const PipelineResult r = runOn(sc);
+    expectGridMatchesTruth(sc, r, "25% occluded, sigma 0.02");
+    const PipelineResult plain = runOn(sc, 1, /*replicate=*/false);
+    const WindowMatch with = matchWindows(sc, r), without = matchWindows(sc, plain);
+    int replicatedFloors = 0;
+    for (const FloorRow& f : r.walls[0].grid.floors) {
+        replicatedFloors += f.replicated;
+        std::printf("    floor %.2f..%.2f conf %.2f (sim %.2f cov %.2f) size %.1f m2 %s, %zu openings\n", f.bottom, f.top, f.confidence, f.sim,
+                    f.coverage, f.size, f.replicated ? "REPLICATED" : "", f.openings.size());
+    }
+    std::printf("[ lidar    ] occluded windows %d: found %d with replication, %d without; visible %d: found %d / %d\n", with.occluded,
+                with.occludedFound, without.occludedFound, with.visible, with.visibleFound, without.visibleFound);
+    ASSERT_GT(with.occluded, 0);
+    EXPECT_GE(replicatedFloors, 1);
+    EXPECT_EQ(with.occludedFound, with.occluded) << "every occluded window restored";
+    EXPECT_LT(without.occludedFound, with.occluded) << "without replication some are missing (the test can fail)";
+    EXPECT_GT(with.replicatedUsed, 0);
+    EXPECT_GE(with.visibleFound, with.visible * 9 / 10);
+}
+
+// ---- the document ------------------------------------------------------------------------------
+
+TEST(LidarFacadeDocument, WallBecomesAnEditableFacade) {
+    const Scan sc = makeScan(0.02, synth::OccluderPreset::None, 100000, 5);
+    const PipelineResult r = runOn(sc);
+    const auto dir = std::filesystem::temp_directory_path() / "fenestra_lidar_doc_test";
+    std::filesystem::create_directories(dir);
+    Session s;
+    const std::string empty = canonicalDump(s.document());
+    const auto roots = addWallFacades(s.undoStack(), r, sc.out.scan.cloud, (dir / "p.fenestra").string(), "wall");
+    ASSERT_EQ(roots.size(), 1u);
+    EXPECT_EQ(s.undoStack().size(), 1u) << "one undo step";
+    EXPECT_TRUE(std::filesystem::exists(dir / "p_wall_0.png"));
+    Document& doc = s.document();
+    const Facade& f = doc.facades()[0];
+    ASSERT_TRUE(f.wallFrame.has_value());
+    EXPECT_NEAR(f.metresPerUnit, 0.02, 1e-12);
+    // Pixel (0, imageHeight) is the wall's lower-left corner: the frame origin.
+    const glm::dvec3 ll = f.wallFrame->origin + (f.wallFrame->heightMetres - f.imageHeight * f.metresPerUnit) * f.wallFrame->v;
+    EXPECT_LT(glm::length(ll - (sc.out.scan.cloud.origin + r.walls[0].wall.frame.origin)), 1e-9);
+    const Shape& root = doc.tree().shape(roots[0]);
+    ASSERT_EQ(root.children.size(), 5u) << "five floors";
+    for (NodeId fl : root.children) {
+        EXPECT_EQ(doc.tree().shape(fl).children.size(), 6u) << "six tiles per floor";
+        EXPECT_EQ(doc.tree().shape(fl).attributes.extra.count("kind"), 1u);
+    }
+    // Sync-group of the upper floors: moving a column line in one moves it in all of them.
+    const std::vector<NodeId> floors(root.children.begin(), root.children.begin() + 4);
+    const GroupId g = createSyncGroup(s.undoStack(), "floors", floors);
+    const std::string beforeMove = canonicalDump(doc);
+    const double x0 = doc.tree().splitPositions(floors[0])[2];
+    moveSplitLine(s.undoStack(), floors[1], 2, x0 + 10.0, SyncScope{g});
+    for (NodeId fl : floors) EXPECT_NEAR(doc.tree().splitPositions(fl)[2], x0 + 10.0, 1e-9);
+    // A wrong floor line moved by hand, then undone.
+    const double y0 = doc.tree().splitPositions(roots[0])[0];
+    moveSplitLine(s.undoStack(), roots[0], 0, y0 - 5.0);
+    EXPECT_NEAR(doc.tree().splitPositions(roots[0])[0], y0 - 5.0, 1e-9);
+    s.undoStack().undo();
+    s.undoStack().undo();
+    EXPECT_EQ(canonicalDump(doc), beforeMove);
+    // The project round-trips and the whole import is one undo step.
+    saveProject(doc, (dir / "p.fenestra").string());
+    EXPECT_EQ(canonicalDump(*loadProject((dir / "p.fenestra").string())), canonicalDump(doc));
+    s.undoStack().undo();
+    s.undoStack().undo();
+    EXPECT_EQ(canonicalDump(doc), empty);
+    std::filesystem::remove_all(dir);
+}
