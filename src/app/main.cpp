@@ -6,6 +6,7 @@
 // 3 no display / no OpenGL 3.3.
 #include "app/studio.h"
 
+#include "algo/facade_generator.h"
 #include "model/error.h"
 
 #include <CLI/CLI.hpp>
@@ -16,13 +17,14 @@ int main(int argc, char** argv) {
     CLI::App cli{"Fenestra studio: interactive coherence-based façade modeling"};
     std::vector<std::string> files;
     std::string script, screenshot, size = "1400x900", savePath, stateDir;
-    bool noRecovery = false, verbose = false;
+    bool noRecovery = false, verbose = false, listActions = false;
     cli.add_option("files", files, "Images (new façades), a project (.fenestra) or files a view accepts");
     cli.add_option("--script", script, "Action script to replay after opening the files (docs/scripting.md)");
     cli.add_option("--screenshot", screenshot, "Render offscreen after the script, write this PNG and exit");
     cli.add_option("--size", size, "Window size WxH (default 1400x900)");
     cli.add_option("--save-path", savePath, "Where Ctrl+S saves while the project has no file yet");
     cli.add_option("--state-dir", stateDir, "Folder for autosave/recovery and recent files (default $XDG_STATE_HOME/fenestra)");
+    cli.add_flag("--list-actions", listActions, "Print every action (id, shortcut, syntax, help) as a Markdown table and exit");
     cli.add_flag("--verbose", verbose, "Print every action run and every message on stderr");
     cli.add_flag("--no-recovery", noRecovery, "Do not offer to recover the last session");
     try {
@@ -34,6 +36,15 @@ int main(int argc, char** argv) {
     if (std::sscanf(size.c_str(), "%dx%d", &width, &height) != 2 || width < 320 || height < 240 || width > 8192 || height > 8192) {
         std::fprintf(stderr, "fenestra: --size %s: expected WxH between 320x240 and 8192x8192\n", size.c_str());
         return 2;
+    }
+    if (listActions) {
+        fenestra::StudioOptions o;
+        o.enableAutosave = o.offerRecovery = false;
+        fenestra::Studio studio(o);
+        std::printf("| Action | Shortcut | Syntax | What it does |\n|---|---|---|---|\n");
+        for (const fenestra::Action& a : studio.actions().all())
+            std::printf("| %s | %s | `%s` | %s |\n", a.label.c_str(), a.shortcut.c_str(), a.syntax.c_str(), a.help.c_str());
+        return 0;
     }
     const bool batch = !screenshot.empty();
     fenestra::StudioOptions options;
@@ -63,7 +74,8 @@ int main(int argc, char** argv) {
             }
         }
         if (batch) {
-            fenestra::saveImage(screenshot, studio.renderOffscreen(4));
+            // Maximum PNG compression: screenshots end up in documentation and test artefacts.
+            fenestra::saveFacadePng(screenshot, studio.renderOffscreen(4));
             std::printf("wrote %s (%dx%d)\n", screenshot.c_str(), width, height);
             return 0;
         }

@@ -37,7 +37,7 @@ void PreviewView::render(const render::ViewRect& rect, int) {
         m_framePending = true;
     }
     if (m_framePending && !doc.facades().empty()) {
-        render::PreviewRenderer::frame(doc, m_camera);
+        render::PreviewRenderer::frame(doc, m_camera, float(rect.width) / float(std::max(1, rect.height)));
         m_framePending = false;
     }
     m_renderer->draw(doc, m_camera, rect);

@@ -208,6 +208,11 @@ private:
     friend class StudioTestAccess;
 };
 
+/// Key presses (GLFW key, GLFW modifier bits) since the last frame, recorded by the window's key
+/// callback. Shortcuts read this queue rather than ImGui's key state, because Dear ImGui 1.86 has
+/// no input queue: a tap whose press and release arrive in one event poll would be lost.
+std::vector<std::pair<int, int>>& studioKeyQueue();
+
 /// Adds the studio's own actions (tools, view, palette, help, save-as, quit, screenshot) to its
 /// registry (studio_actions.cpp).
 void registerStudioActions(ActionRegistry& registry, Studio& studio);

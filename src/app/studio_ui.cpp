@@ -59,11 +59,6 @@ void Studio::buildUi() {
     leftPanels(l);
     rightPanels(l);
     statusBar(l);
-    for (auto& p : m_panels) {
-        ImGui::SetNextWindowSize(ImVec2(320, 240), ImGuiCond_FirstUseEver);
-        if (ImGui::Begin(p->title().c_str())) p->draw();
-        ImGui::End();
-    }
     if (m_helpOpen) helpWindow();
     if (m_paletteOpen) paletteWindow();
     popups();
@@ -206,7 +201,7 @@ void Studio::leftPanels(const StudioLayout& l) {
     placeWindow({l.left.x, l.left.y, l.left.width, l.left.height * 3 / 5});
     ImGui::Begin("Shapes", nullptr, kFixed);
     const Document& doc = m_session.document();
-    if (doc.facades().empty()) ImGui::TextWrapped("No façade yet: File › Open an image (or drop one on the window).");
+    if (doc.facades().empty()) ImGui::TextWrapped("No façade yet: File > Open an image (or drop one on the window).");
     for (const Facade& f : doc.facades())
         if (ImGui::TreeNodeEx(f.name.c_str(), ImGuiTreeNodeFlags_DefaultOpen)) {
             shapeTreeNode(f.root);
@@ -278,11 +273,20 @@ void Studio::groupsPanel() {
         }
         ImGui::SameLine();
         if (ImGui::SmallButton("add")) runAction("group-add", args());
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("Add the selected shapes to the group");
         ImGui::SameLine();
         if (ImGui::SmallButton("sub")) runAction("group-subtract", args());
-        ImGui::SameLine();
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("Remove the selected shapes from the group");
         if (g.sync && g.id != active && ImGui::SmallButton("activate")) runAction("sync-activate", args());
         if (g.sync && g.id != active) ImGui::SameLine();
+        if (ImGui::SmallButton("attrs")) {
+            // The Attributes panel's depth and class, applied to every member (Section 4.4).
+            ActionArgs a = args();
+            a.named["depth"] = std::to_string(m_editDepth);
+            a.named["class"] = kClassNames[m_editClass];
+            runAction("set-group", a);
+        }
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("Set the Attributes panel's depth and class on every member");
         if (ImGui::SmallButton("rename")) {
             m_renaming = g.id;
             m_renameBuffer = g.name;
@@ -368,8 +372,20 @@ void Studio::logPanel() {
 void Studio::rightPanels(const StudioLayout& l) {
     const int h1 = l.right.height * 2 / 5, h2 = l.right.height * 3 / 10;
     placeWindow({l.right.x, l.right.y, l.right.width, h1});
-    ImGui::Begin("Attributes", nullptr, kFixed);
-    attributesPanel();
+    ImGui::Begin("Attributes", nullptr, kFixed | ImGuiWindowFlags_NoTitleBar);
+    // Extension panels (view.h: the scan viewer's, …) are tabs beside the attributes.
+    if (ImGui::BeginTabBar("##rightTabs")) {
+        if (ImGui::BeginTabItem("Attributes")) {
+            attributesPanel();
+            ImGui::EndTabItem();
+        }
+        for (auto& p : m_panels)
+            if (ImGui::BeginTabItem(p->title().c_str())) {
+                p->draw();
+                ImGui::EndTabItem();
+            }
+        ImGui::EndTabBar();
+    }
     ImGui::End();
     placeWindow({l.right.x, l.right.y + h1, l.right.width, h2});
     ImGui::Begin("History", nullptr, kFixed);
@@ -452,7 +468,7 @@ void Studio::paletteWindow() {
         if (!matches(a)) continue;
         const bool enabled = !a.enabled || a.enabled(m_session);
         if (!enabled) ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
-        const std::string label = a.label + "  —  " + a.syntax + (a.shortcut.empty() ? "" : "   [" + a.shortcut + "]") + "##" + a.id;
+        const std::string label = a.label + "  -  " + a.syntax + (a.shortcut.empty() ? "" : "   [" + a.shortcut + "]") + "##" + a.id;
         if (ImGui::Selectable(label.c_str())) run = a.id;
         if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", a.help.c_str());
         if (!enabled) ImGui::PopStyleColor();
@@ -554,22 +570,27 @@ void Studio::popups() {
 
 void Studio::handleShortcuts() {
     const ImGuiIO& io = ImGui::GetIO();
+    std::vector<std::pair<int, int>> keys;
+    keys.swap(studioKeyQueue());
     if (io.WantCaptureKeyboard || io.WantTextInput) return;
-    auto pressed = [&io](const Shortcut& s) {
-        return s.key >= 0 && ImGui::IsKeyPressed(s.key, false) && s.ctrl == io.KeyCtrl && s.shift == io.KeyShift && s.alt == io.KeyAlt;
-    };
-    for (const Action& a : m_actions.all()) {
-        if (a.shortcut.empty()) continue;
-        if (pressed(parse(a.shortcut))) {
+    for (const auto& [key, mods] : keys) {
+        auto pressed = [key = key, mods = mods](const Shortcut& s) {
+            return s.key >= 0 && s.key == key && s.ctrl == ((mods & GLFW_MOD_CONTROL) != 0) && s.shift == ((mods & GLFW_MOD_SHIFT) != 0) &&
+                   s.alt == ((mods & GLFW_MOD_ALT) != 0);
+        };
+        bool done = false;
+        for (const Action& a : m_actions.all()) {
+            if (a.shortcut.empty() || !pressed(parse(a.shortcut))) continue;
             invoke(a.id);
-            return;
+            done = true;
+            break;
         }
+        for (const auto& [k, id] : kExtraBindings)
+            if (!done && pressed(parse(k))) {
+                invoke(id);
+                done = true;
+            }
     }
-    for (const auto& [k, id] : kExtraBindings)
-        if (pressed(parse(k))) {
-            invoke(id);
-            return;
-        }
 }
 
 void Studio::dispatchViewInput(const StudioLayout& l) {

@@ -4,11 +4,14 @@
 
 #include <epoxy/gl.h>
 
+#include <algorithm>
+#include <cmath>
+
 namespace fenestra::render {
 
 PreviewRenderer::PreviewRenderer(std::shared_ptr<ImageCache> images) : m_shader(ShaderProgram::fromEmbedded("preview")), m_images(std::move(images)) {}
 
-void PreviewRenderer::frame(const Document& doc, OrbitCamera& cam) {
+void PreviewRenderer::frame(const Document& doc, OrbitCamera& cam, float aspect) {
     glm::dvec3 lo(1e300), hi(-1e300);
     for (std::size_t i = 0; i < doc.facades().size(); ++i)
         for (const TexturedQuad& q : extrudeFacade(doc, i))
@@ -22,7 +25,10 @@ void PreviewRenderer::frame(const Document& doc, OrbitCamera& cam) {
     }
     cam.target = glm::vec3((lo + hi) * 0.5);
     const float radius = float(glm::length(hi - lo) * 0.5);
-    cam.distance = std::max(radius, 0.1f) / std::tan(glm::radians(cam.fovYDegrees * 0.5f)) * 1.1f;
+    // The narrower of the two fields of view decides (a tall split view is narrow).
+    const float halfY = glm::radians(cam.fovYDegrees * 0.5f);
+    const float halfX = std::atan(std::tan(halfY) * std::max(aspect, 1e-3f));
+    cam.distance = std::max(radius, 0.1f) / std::tan(std::min(halfX, halfY)) * 1.05f;
     cam.yaw = -0.45f;
     cam.pitch = 0.25f;
 }

@@ -18,8 +18,9 @@ public:
 
     /// Draws every façade into `view` (beginView first: it needs a depth buffer).
     void draw(const Document& doc, const OrbitCamera& camera, const ViewRect& view);
-    /// Points the camera at the document's 3-D bounding box, seen slightly from the left and above.
-    static void frame(const Document& doc, OrbitCamera& camera);
+    /// Points the camera at the document's 3-D bounding box, seen slightly from the left and above,
+    /// close enough that the box fills a view of `aspect` (width / height).
+    static void frame(const Document& doc, OrbitCamera& camera, float aspect = 1.0f);
     std::size_t uploads() const { return m_cache.uploads(); }
 
 private:
