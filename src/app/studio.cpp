@@ -27,6 +27,11 @@
 namespace fenestra {
 namespace fs = std::filesystem;
 
+std::vector<std::pair<int, int>>& studioKeyQueue() {
+    static std::vector<std::pair<int, int>> q;
+    return q;
+}
+
 namespace {
 
 // Incremented by every GLFW input callback: the loop sleeps in glfwWaitEventsTimeout and renders
@@ -36,7 +41,10 @@ Studio* g_dropTarget = nullptr;
 
 void onAnyEvent(GLFWwindow*, double, double) { ++g_events; }
 void onButton(GLFWwindow*, int, int, int) { ++g_events; }
-void onKey(GLFWwindow*, int, int, int, int) { ++g_events; }
+void onKey(GLFWwindow*, int key, int, int action, int mods) {
+    ++g_events;
+    if (action == GLFW_PRESS || action == GLFW_REPEAT) studioKeyQueue().push_back({key, mods});
+}
 void onChar(GLFWwindow*, unsigned) { ++g_events; }
 void onSize(GLFWwindow*, int, int) { ++g_events; }
 void onEnter(GLFWwindow*, int) { ++g_events; }
