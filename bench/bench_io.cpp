@@ -20,6 +20,7 @@
 #include <vector>
 
 #include <fcntl.h>
+#include <time.h>
 #include <sys/mman.h>
 #include <unistd.h>
 
@@ -28,12 +29,25 @@ namespace fs = std::filesystem;
 
 namespace {
 
+double cpuSeconds() {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+/// Best CPU time of the last bestOf() call: on a loaded shared machine the wall time includes time
+/// the process waited for the core, CPU time does not.
+double g_lastCpu = 0;
+
 double bestOf(int runs, const std::function<void()>& f) {
     double best = 1e30;
+    g_lastCpu = 1e30;
     for (int r = 0; r < runs; ++r) {
+        const double c0 = cpuSeconds();
         const auto t0 = std::chrono::steady_clock::now();
         f();
         const auto t1 = std::chrono::steady_clock::now();
+        g_lastCpu = std::min(g_lastCpu, cpuSeconds() - c0);
         best = std::min(best, std::chrono::duration<double>(t1 - t0).count());
     }
     return best;
@@ -130,8 +144,9 @@ void writeLas(const std::string& path, std::size_t n, int format) {
     writeFileAtomically(path, out);
 }
 
-void line(const char* what, std::size_t points, double seconds, double baseline, const char* baselineName) {
+void line(const char* what, std::size_t points, double seconds, double baseline, const char* baselineName, double cpu = -1) {
     std::printf("%-44s %10zu pts %8.3f s %8.1f Mpts/s", what, points, seconds, points / seconds / 1e6);
+    if (cpu >= 0) std::printf(" (cpu %.3f s, %.1f Mpts/s)", cpu, points / cpu / 1e6);
     if (baseline > 0) std::printf("   %s %.3f s (ratio %.2f)", baselineName, baseline, seconds / baseline);
     std::printf("\n");
 }
@@ -152,8 +167,9 @@ int main(int argc, char** argv) {
         const double w = bestOf(3, [&] { writePointCloud(path, c); });
         std::size_t got = 0;
         const double t = bestOf(5, [&] { got = readPointCloud(path).size(); });
+        const double cpu = g_lastCpu;
         const double base = bestOf(5, [&] { scanFile(path); });
-        line("PLY binary read  (xyz float, rgb uchar)", got, t, base, "scan of the mapped file");
+        line("PLY binary read  (xyz float, rgb uchar)", got, t, base, "scan of the mapped file", cpu);
         std::printf("%-44s %s (%.3f s vs 0.25 s, %zu MB)\n", "  target: 4.7 M points under 0.25 s", t < 0.25 * n / 4.7e6 ? "MET" : "MISSED", t,
                     static_cast<std::size_t>(fs::file_size(path) >> 20));
         line("PLY binary write (xyz float, rgb uchar)", n, w, 0, "");
@@ -165,8 +181,9 @@ int main(int argc, char** argv) {
         writePointCloud(path, c);
         std::size_t got = 0;
         const double t = bestOf(5, [&] { got = readPointCloud(path).size(); });
+        const double cpu = g_lastCpu;
         const double base = bestOf(5, [&] { scanFile(path); });
-        line("PLY binary read  (double xyz, n, rgb, int.)", got, t, base, "scan of the mapped file");
+        line("PLY binary read  (double xyz, n, rgb, int.)", got, t, base, "scan of the mapped file", cpu);
     }
     // --- LAS ---
     for (int format : {3, 6, 7}) {
@@ -176,11 +193,13 @@ int main(int argc, char** argv) {
         writeLas(path, nLas, format);
         std::size_t got = 0;
         const double t = bestOf(5, [&] { got = readPointCloud(path).size(); });
+        const double cpu = g_lastCpu;
         const double base = bestOf(5, [&] { scanFile(path); });
         std::string what = "LAS read (format ";
         what += std::to_string(format) + ")";
-        line(what.c_str(), got, t, base, "scan of the mapped file");
-        std::printf("%-44s %s (%.1f Mpts/s vs 20)\n", "  target: >= 20 M points/s", got / t >= 20e6 ? "MET" : "MISSED", got / t / 1e6);
+        line(what.c_str(), got, t, base, "scan of the mapped file", cpu);
+        std::printf("%-44s %s (wall %.1f, cpu %.1f Mpts/s vs 20)\n", "  target: >= 20 M points/s", got / t >= 20e6 ? "MET" : "MISSED",
+                    got / t / 1e6, got / cpu / 1e6);
     }
     // --- ASCII: synthetic, against an iostream parser as the baseline ---
     {
