@@ -316,21 +316,16 @@ struct Loaded {
     explicit Loaded(const std::string& path) : file(path), header(parseHeader(path, file.view())) {}
 };
 
-/// Skips element `e` (binary); fixed-size elements are skipped in one step.
-void skipBinaryElement(BinaryCursor& c, const PlyElement& e, bool) {
-    if (!e.hasList) {
-        c.skip(static_cast<std::size_t>(e.count) * e.stride, e.name + " element (" + std::to_string(e.count) + " records)");
-        return;
-    }
-    readElement(c, e, [](std::uint64_t, const auto&, const auto&) {});
-}
-
+/// Skips element `e`; fixed-size binary elements in one step, anything else record by record.
 template <class Cursor>
 void skipElement(Cursor& c, const PlyElement& e) {
-    if constexpr (std::is_same_v<Cursor, BinaryCursor>)
-        skipBinaryElement(c, e, true);
-    else
-        readElement(c, e, [](std::uint64_t, const auto&, const auto&) {});
+    if constexpr (std::is_same_v<Cursor, BinaryCursor>) {
+        if (!e.hasList) {
+            c.skip(static_cast<std::size_t>(e.count) * e.stride, e.name + " element (" + std::to_string(e.count) + " records)");
+            return;
+        }
+    }
+    readElement(c, e, [](std::uint64_t, const auto&, const auto&) {});
 }
 
 /// Binary fixed-size vertex records, decoded in one tight loop.
@@ -509,12 +504,14 @@ PointCloud readPlyPoints(const std::string& path, PointCloudFileInfo& info) {
     info.properties = names;
 
     const bool swap = (h.encoding == PlyEncoding::BinaryLE) != (std::endian::native == std::endian::little);
-    PointCloud cloud;
+    double colorScale = 1.0;
+    for (const auto& p : ve.props)
+        if (!p.isList && roleOfName(p.name) == Role::R) colorScale = colorScaleOf(p.type);
     if (h.encoding != PlyEncoding::Ascii) {
         BinaryCursor c(path, data, h.dataOffset, swap);
         for (std::size_t i = 0; i < vi; ++i) skipElement(c, h.elements[i]);
         if (!ve.hasList) return readBinaryVertices(path, data, c.pos(), ve, swap, info.droppedPoints);
-        CloudBuilder b(names);
+        CloudBuilder b(names, colorScale);
         b.reserve(static_cast<std::size_t>(ve.count));
         readElement(c, ve, [&](std::uint64_t, const std::vector<double>& s, const auto&) { b.add(s.data()); });
         info.droppedPoints = b.dropped();
@@ -522,9 +519,6 @@ PointCloud readPlyPoints(const std::string& path, PointCloudFileInfo& info) {
     }
     AsciiCursor c(path, data, h.dataOffset, h.dataLine);
     for (std::size_t i = 0; i < vi; ++i) skipElement(c, h.elements[i]);
-    double colorScale = 1.0;
-    for (const auto& p : ve.props)
-        if (!p.isList && roleOfName(p.name) == Role::R) colorScale = colorScaleOf(p.type);
     CloudBuilder b(names, colorScale);
     b.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(ve.count, data.size() / 2)));
     readElement(c, ve, [&](std::uint64_t, const std::vector<double>& s, const auto&) { b.add(s.data()); });

@@ -218,3 +218,35 @@ TEST(PlyPoints, FailedReadLeavesInfoUntouched) {
     EXPECT_THROW(readPointCloud(dir.file("bad.ply"), &info), ParseError);
     EXPECT_EQ(info.format, "before");
 }
+
+TEST(PlyPoints, ElementsBeforeVertexAndListsInsideVertexTakeTheGenericPath) {
+    TempDir dir;
+    std::string s = "ply\nformat binary_little_endian 1.0\nelement camera 2\nproperty list uchar float view\n"
+                    "element vertex 3\nproperty float x\nproperty list uchar int neighbours\nproperty float y\nproperty float z\n"
+                    "property ushort red\nproperty ushort green\nproperty ushort blue\nend_header\n";
+    for (int cam = 0; cam < 2; ++cam) {
+        s.push_back(2);
+        appendLE<float>(s, 1.0f);
+        appendLE<float>(s, 2.0f);
+    }
+    for (int i = 0; i < 3; ++i) {
+        appendLE<float>(s, static_cast<float>(i));
+        s.push_back(static_cast<char>(i));
+        for (int k = 0; k < i; ++k) appendLE<std::int32_t>(s, k);
+        appendLE<float>(s, 10.0f + static_cast<float>(i));
+        appendLE<float>(s, -1.0f);
+        appendLE<std::uint16_t>(s, 65535);
+        appendLE<std::uint16_t>(s, static_cast<std::uint16_t>(257 * 100));
+        appendLE<std::uint16_t>(s, 0);
+    }
+    writeBytes(dir.file("g.ply"), s);
+    PointCloudFileInfo info;
+    const PointCloud c = readPointCloud(dir.file("g.ply"), &info);
+    ASSERT_EQ(c.size(), 3u);
+    EXPECT_EQ(c.positions[2], glm::vec3(2.0f, 12.0f, -1.0f));
+    EXPECT_EQ(c.colors[1], glm::u8vec3(255, 100, 0));
+    EXPECT_EQ(info.properties, (std::vector<std::string>{"x", "y", "z", "red", "green", "blue"}));
+    writeBytes(dir.file("gcut.ply"), s.substr(0, s.size() - 3));
+    const std::string msg = messageOf<ParseError>([&] { readPointCloud(dir.file("gcut.ply")); });
+    EXPECT_NE(msg.find("file ends inside vertex 2 of 3"), std::string::npos) << msg;
+}
