@@ -285,24 +285,26 @@ SplitResult autoSplit(const ImageRgb8& image, std::span<const PixelRect> regions
     gram.selfadjointView<Eigen::Lower>().rankUpdate(features.transpose());
     features.resize(0, 0);
     const std::size_t N = static_cast<std::size_t>(n);
-    // Distances from the lower triangle of the Gram matrix, written back into it (both triangles)
-    // so that medoids and data costs read them after WPGMA consumed its own copy.
+    // Distances from the lower triangle of the Gram matrix, written back into it, column by column
+    // (contiguous), then mirrored tile by tile into the upper triangle: a plain element-wise mirror
+    // writes across rows and misses the cache on every element for 2048 rows.
     for (int j = 0; j < n; ++j) {
-        gram(j, j) = 0.0f;
+        float* col = gram.col(j).data();
+        col[j] = 0.0f;
+        const bool flatJ = flat[static_cast<std::size_t>(j)] != 0;
         for (int i = j + 1; i < n; ++i) {
-            float v = 1.0f - std::abs(gram(i, j));
-            if (flat[static_cast<std::size_t>(i)] && flat[static_cast<std::size_t>(j)]) v = 0.0f;
-            v = std::clamp(v, 0.0f, 1.0f);
-            gram(i, j) = v;
-            gram(j, i) = v;
+            float v = std::clamp(1.0f - std::abs(col[i]), 0.0f, 1.0f);
+            if (flatJ && flat[static_cast<std::size_t>(i)]) v = 0.0f;
+            col[i] = v;
         }
     }
+    constexpr int kTile = 64;
+    for (int j0 = 0; j0 < n; j0 += kTile)
+        for (int i0 = j0; i0 < n; i0 += kTile)
+            for (int j = j0; j < std::min(n, j0 + kTile); ++j)
+                for (int i = std::max(i0, j + 1); i < std::min(n, i0 + kTile); ++i) gram(j, i) = gram(i, j);
     const Eigen::MatrixXf& dist = gram;  // symmetric: dist(i, j) = 1 - |NCC(row i, row j)|
-    std::vector<float> work(N * N);
-    for (std::size_t j = 0; j < N; ++j) {
-        const float* src = dist.col(static_cast<Eigen::Index>(j)).data();
-        std::copy(src, src + N, work.begin() + static_cast<std::ptrdiff_t>(j * N));
-    }
+    std::vector<float> work(gram.data(), gram.data() + N * N);  // WPGMA consumes its own copy
     result.ms.distancesMs = msSince(t0);
 
     // ---- 3. exact WPGMA, cut at k, one medoid per cluster as its representative.
