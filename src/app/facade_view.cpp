@@ -75,8 +75,8 @@ void FacadeView::input(const ViewInput& in, const render::ViewRect& rect) {
     }
 
     // Keys for tools in progress (ImGui does not want the keyboard when we get here).
-    if (ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) m_pending.clear();
-    if ((ImGui::IsKeyPressed(GLFW_KEY_ENTER) || ImGui::IsKeyPressed(GLFW_KEY_KP_ENTER)) && m_studio.tool() == Tool::Polygon) finishPolygon();
+    if (m_studio.keyPressedThisFrame(GLFW_KEY_ESCAPE)) m_pending.clear();
+    if ((m_studio.keyPressedThisFrame(GLFW_KEY_ENTER) || m_studio.keyPressedThisFrame(GLFW_KEY_KP_ENTER)) && m_studio.tool() == Tool::Polygon) finishPolygon();
 
     const double tol = 6.0 / m_camera.zoom;
     const Tool tool = m_studio.tool();

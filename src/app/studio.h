@@ -97,6 +97,9 @@ public:
     int secondaryView() const { return m_secondary; }
     void requestRedraw(int frames = 2) { m_redrawFrames = std::max(m_redrawFrames, frames); }
     void requestQuit();
+    /// Whether `glfwKey` was pressed this frame (from the key queue; false while a text field has
+    /// the keyboard). Views use it for Enter/Esc so short taps are never lost.
+    bool keyPressedThisFrame(int glfwKey) const;
     bool quitRequested() const { return m_quit; }
     void openPalette() { m_paletteOpen = true; m_paletteFocus = true; }
     void toggleHelp() { m_helpOpen = !m_helpOpen; }
@@ -180,6 +183,7 @@ private:
     bool m_helpOpen = false;
     bool m_recoveryPrompt = false;
     std::string m_paletteFilter;
+    std::vector<std::pair<int, int>> m_frameKeys;  // this frame's key presses for views
 
     // A pending action that needs a path or name from the user (the prompt popup).
     struct Prompt {

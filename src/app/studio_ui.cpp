@@ -572,7 +572,9 @@ void Studio::handleShortcuts() {
     const ImGuiIO& io = ImGui::GetIO();
     std::vector<std::pair<int, int>> keys;
     keys.swap(studioKeyQueue());
+    m_frameKeys.clear();
     if (io.WantCaptureKeyboard || io.WantTextInput) return;
+    m_frameKeys = keys;
     for (const auto& [key, mods] : keys) {
         auto pressed = [key = key, mods = mods](const Shortcut& s) {
             return s.key >= 0 && s.key == key && s.ctrl == ((mods & GLFW_MOD_CONTROL) != 0) && s.shift == ((mods & GLFW_MOD_SHIFT) != 0) &&
@@ -591,6 +593,12 @@ void Studio::handleShortcuts() {
                 done = true;
             }
     }
+}
+
+bool Studio::keyPressedThisFrame(int glfwKey) const {
+    for (const auto& k : m_frameKeys)
+        if (k.first == glfwKey) return true;
+    return false;
 }
 
 void Studio::dispatchViewInput(const StudioLayout& l) {
