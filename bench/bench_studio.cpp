@@ -24,7 +24,7 @@ struct Timing {
 
 template <class F>
 Timing measure(int n, F&& f) {
-    f();  // warm-up (first upload, font atlas)
+    for (int i = 0; i < 3; ++i) f();  // warm-up: first upload, font atlas, llvmpipe's lazy shader variants
     const std::clock_t c0 = std::clock();
     const auto w0 = std::chrono::steady_clock::now();
     for (int i = 0; i < n; ++i) f(i);
@@ -85,6 +85,7 @@ int main(int argc, char** argv) {
             st.runLine("set 0/" + std::to_string(i % 40) + "/3 depth=" + std::to_string(-(i % 7) - 1));
             st.renderOffscreen(1);
         }));
+    row("2k shapes: full frame, idle (again, after the edits)", measure(frames, [&](int = 0) { st.renderOffscreen(1); }));
     st.runLine("view-preview on");
     row("2k shapes + 3-D preview: full frame, idle", measure(frames, [&](int = 0) { st.renderOffscreen(1); }));
     row("2k shapes + 3-D preview: depth edit each frame", measure(frames, [&](int i = 0) {
