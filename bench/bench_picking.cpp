@@ -88,23 +88,23 @@ int main(int argc, char** argv) {
     std::vector<double> times;
     std::size_t hits = 0, exact = 0, near = 0;
     for (int i = 0; i < 1000; ++i) {
-        const glm::dvec3 target = cloud->world(anyPoint(rng));
-        const glm::dvec3 eye = target + glm::dvec3(uni(rng) * 10.0, -5.0 - 12.5 * (uni(rng) + 1.0), 1.5 + uni(rng));
+        const glm::dvec3 aim = cloud->world(anyPoint(rng));
+        const glm::dvec3 eye = aim + glm::dvec3(uni(rng) * 10.0, -5.0 - 12.5 * (uni(rng) + 1.0), 1.5 + uni(rng));
         render::PickRay ray;
         ray.origin = eye;
-        ray.direction = glm::normalize(target - eye);
+        ray.direction = glm::normalize(aim - eye);
         const auto tp = Clock::now();
         const render::PickResult r = scene->pick(ray);
         times.push_back(since(tp) * 1e3);
         if (r.hit) {
             ++hits;
-            if (glm::length(r.position - target) < 1e-6) ++exact;
-            if (glm::length(r.position - target) < 3.0 * spacing) ++near;
+            if (glm::length(r.position - aim) < 1e-6) ++exact;
+            if (glm::length(r.position - aim) < 3.0 * spacing) ++near;
         }
     }
     Stats s = stats(times);
     const double pickMedian = s.median;
-    std::printf("%-44s median %.4f ms  p95 %.4f ms  max %.4f ms  (hits %zu/1000, target %zu, within 3 spacings %zu)\n",
+    std::printf("%-44s median %.4f ms  p95 %.4f ms  max %.4f ms  (hits %zu/1000, aim %zu, within 3 spacings %zu)\n",
                 "pick(ray) x1000", s.median, s.p95, s.max, hits, exact, near);
 
     // Worst case for pickAt: the cursor ray and all rings up to 6 px miss (sky above the building).
