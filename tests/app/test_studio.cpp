@@ -19,6 +19,7 @@
 #include <filesystem>
 #include <fstream>
 #include <thread>
+#include <tuple>
 
 using namespace fenestra;
 namespace fs = std::filesystem;
@@ -237,4 +238,83 @@ TEST(RealWindow, XdotoolSplitUndoSave) {
     EXPECT_NEAR(d->tree().splitPositions(root.id)[0], 180, 3);
     EXPECT_TRUE(at(*d, "0/0").isLeaf());
     EXPECT_TRUE(at(*d, "0/1").isLeaf());
+}
+
+// The façade view's tools fed with synthetic input (the same ViewInput the studio builds from
+// ImGui's io): split at the click, drag a split line, Ctrl+Alt cluster select, polygon.
+TEST(FacadeViewTools, SplitDragClusterSelectAndPolygon) {
+    facade();
+    StudioOptions o;
+    o.enableAutosave = false;
+    o.offerRecovery = false;
+    Studio st(o);
+    st.initGraphics(640, 480, false);
+    ASSERT_TRUE(st.openFile((workDir() / "facade.png").string()));
+    View* v = st.view("Façade");
+    ASSERT_TRUE(v);
+    const render::ViewRect rect{0, 0, 480, 360};
+    v->render(rect, 360);  // fits: zoom 0.95 about the image centre
+    auto screen = [](double ix, double iy) { return std::pair<double, double>{(ix - 240) * 0.95 + 240, (iy - 180) * 0.95 + 180}; };
+    auto click = [&](double ix, double iy, bool ctrl = false, bool alt = false) {
+        ViewInput in;
+        std::tie(in.mouseX, in.mouseY) = screen(ix, iy);
+        in.hovered = true;
+        in.ctrl = ctrl;
+        in.alt = alt;
+        in.pressed[0] = in.down[0] = true;
+        v->input(in, rect);
+        in.pressed[0] = in.down[0] = false;
+        in.released[0] = true;
+        v->input(in, rect);
+    };
+    const Document& d = st.session().document();
+    st.setTool(Tool::SplitV);
+    click(100, 50);
+    ASSERT_EQ(at(d, "0").children.size(), 2u);
+    EXPECT_NEAR(d.tree().splitPositions(d.nodeAtPath("0"))[0], 100, 1.5);
+
+    // Drag the line from x=100 to x=150 with the select tool: one move-line step.
+    st.setTool(Tool::Select);
+    const std::size_t steps = st.session().undoStack().size();
+    ViewInput in;
+    std::tie(in.mouseX, in.mouseY) = screen(100, 200);
+    in.hovered = true;
+    in.pressed[0] = in.down[0] = true;
+    v->input(in, rect);
+    in.pressed[0] = false;
+    const auto [mx, my] = screen(150, 200);
+    in.dx = mx - in.mouseX;
+    in.mouseX = mx;
+    in.mouseY = my;
+    v->input(in, rect);
+    in.down[0] = false;
+    in.released[0] = true;
+    in.dx = 0;
+    v->input(in, rect);
+    EXPECT_EQ(st.session().undoStack().size(), steps + 1);
+    EXPECT_NEAR(d.tree().splitPositions(d.nodeAtPath("0"))[0], 150, 1.5);
+
+    // Auto-split the right part into columns, then Ctrl+Alt click selects same-cluster siblings.
+    ASSERT_TRUE(st.runLine("autosplit 0/1 dir=v k=2"));
+    const std::size_t columns = at(d, "0/1").children.size();
+    ASSERT_GE(columns, 3u);
+    const Rect c0 = at(d, "0/1/0").rect;
+    click(c0.x + c0.w / 2, 180, true, true);
+    std::size_t sameCluster = 0;
+    for (NodeId c : at(d, "0/1").children) sameCluster += d.tree().shape(c).clusterId == at(d, "0/1/0").clusterId;
+    EXPECT_EQ(st.session().selection().size(), sameCluster);
+
+    // Polygon tool: three clicks in the left leaf, double-click closes it.
+    st.setTool(Tool::Polygon);
+    click(20, 20);
+    click(120, 20);
+    click(70, 120);
+    ViewInput dbl;
+    std::tie(dbl.mouseX, dbl.mouseY) = screen(70, 120);
+    dbl.hovered = true;
+    dbl.doubleClicked = true;
+    v->input(dbl, rect);
+    ASSERT_EQ(at(d, "0/0").polygons.size(), 1u);
+    EXPECT_EQ(at(d, "0/0").polygons[0].points.size(), 3u);
+    EXPECT_NEAR(at(d, "0/0").polygons[0].points[1].x, 120.0 / 150.0, 0.02);
 }
