@@ -97,13 +97,21 @@ void expectGridMatchesTruth(const Scan& sc, const PipelineResult& r, const char*
     EXPECT_NEAR(std::abs(glm::dot(w.wall.frame.normal, v3(sc.truth["walls"][0]["normal"]))), 1.0, 1e-3) << what;
     const auto tf = truthInOurFrame(sc, 0, w, sc.out.scan.cloud.origin, false);
     const auto tc = truthInOurFrame(sc, 0, w, sc.out.scan.cloud.origin, true);
+    if (getenv("LIDAR_DUMP")) {
+        std::printf("    boundary points %zu, minima %zu\n", w.grid.boundary.size(), w.grid.functions.minima.size());
+        for (double l : w.grid.floorLines) std::printf("    found floor line %.3f\n", l);
+        for (double l : w.grid.columnLines) std::printf("    found column line %.3f\n", l);
+        for (const auto& row : sc.truth["walls"][0]["occlusion"]["mask"]) std::printf("    %s\n", row.get<std::string>().c_str());
+    }
     ASSERT_EQ(w.grid.floorLines.size(), tf.size()) << what << ": every floor found";
     ASSERT_EQ(w.grid.columnLines.size(), tc.size()) << what << ": every column found";
     const double rf = rmsd(w.grid.floorLines, tf), rc = rmsd(w.grid.columnLines, tc);
     std::printf("[ lidar    ] %s: floor lines RMSD %.3f m, column lines RMSD %.3f m, %zu wall points, alpha %.3f\n", what, rf, rc,
                 w.wall.points.size(), w.grid.alpha);
     for (std::size_t i = 0; i < tf.size(); ++i) std::printf("    floor line %.3f truth %.3f\n", w.grid.floorLines[i], tf[i]);
-    if (getenv("LIDAR_DUMP")) for (std::size_t i = 150; i < 500; i += 5) std::printf("F %.2f %.1f\n", i * 0.01, w.grid.functions.horizontal[i]);
+    if (getenv("LIDAR_DUMP"))
+        for (double m : w.grid.functions.minima)
+            std::printf("    minimum %.2f F=%.1f\n", m, w.grid.functions.horizontal[static_cast<std::size_t>(std::lround(m / 0.01))]);
     EXPECT_LT(rf, 0.05) << what;
     EXPECT_LT(rc, 0.05) << what;
 }
@@ -250,13 +258,15 @@ TEST(LidarFacadeSplit, OccludedWindowsAreRestoredByReplication) {
     EXPECT_NEAR(occluded, 0.25, 0.02);
     const PipelineResult r = runOn(sc);
     expectGridMatchesTruth(sc, r, "25% occluded, sigma 0.02");
-    const PipelineResult plain = runOn(sc, 1, /*replicate=*/false);
+    PipelineParams noRep;
+    noRep.split.replicate = false;
+    const PipelineResult plain = runFacadeSplit(sc.out.scan.cloud, sc.out.coarse, noRep);
     const WindowMatch with = matchWindows(sc, r), without = matchWindows(sc, plain);
     int replicatedFloors = 0;
     for (const FloorRow& f : r.walls[0].grid.floors) {
         replicatedFloors += f.replicated;
-        std::printf("    floor %.2f..%.2f conf %.2f (sim %.2f cov %.2f) size %.1f m2 %s, %zu openings\n", f.bottom, f.top, f.confidence, f.sim,
-                    f.coverage, f.size, f.replicated ? "REPLICATED" : "", f.openings.size());
+        std::printf("    floor %.2f..%.2f conf %.2f (sim %.2f cov %.2f) size %.1f m2 %s, %d tiles replicated, %zu openings\n", f.bottom, f.top,
+                    f.confidence, f.sim, f.coverage, f.size, f.replicated ? "REPLICATED" : "", f.replicatedTiles, f.openings.size());
     }
     std::printf("[ lidar    ] occluded windows %d: found %d with replication, %d without; visible %d: found %d / %d\n", with.occluded,
                 with.occludedFound, without.occludedFound, with.visible, with.visibleFound, without.visibleFound);
@@ -294,13 +304,18 @@ TEST(LidarFacadeDocument, WallBecomesAnEditableFacade) {
         EXPECT_EQ(doc.tree().shape(fl).children.size(), 6u) << "six tiles per floor";
         EXPECT_EQ(doc.tree().shape(fl).attributes.extra.count("kind"), 1u);
     }
-    // Sync-group of the upper floors: moving a column line in one moves it in all of them.
-    const std::vector<NodeId> floors(root.children.begin(), root.children.begin() + 4);
-    const GroupId g = createSyncGroup(s.undoStack(), "floors", floors);
+    // Sync-group of the tiles of column 2 on every floor: splitting one window tile splits all of them.
+    std::vector<NodeId> tiles;
+    for (NodeId fl : root.children) tiles.push_back(doc.tree().shape(fl).children[2]);
+    const GroupId g = createSyncGroup(s.undoStack(), "column 2", tiles);
     const std::string beforeMove = canonicalDump(doc);
-    const double x0 = doc.tree().splitPositions(floors[0])[2];
-    moveSplitLine(s.undoStack(), floors[1], 2, x0 + 10.0, SyncScope{g});
-    for (NodeId fl : floors) EXPECT_NEAR(doc.tree().splitPositions(fl)[2], x0 + 10.0, 1e-9);
+    const Rect t1 = doc.tree().shape(tiles[1]).rect;
+    splitAt(s.undoStack(), tiles[1], SplitDirection::Horizontal, t1.y + 0.25 * t1.h, SyncScope{g});
+    for (NodeId t : tiles) {
+        ASSERT_EQ(doc.tree().shape(t).children.size(), 2u);
+        const Rect r = doc.tree().shape(t).rect;
+        EXPECT_NEAR(doc.tree().splitPositions(t)[0], r.y + 0.25 * r.h, 1e-6);
+    }
     // A wrong floor line moved by hand, then undone.
     const double y0 = doc.tree().splitPositions(roots[0])[0];
     moveSplitLine(s.undoStack(), roots[0], 0, y0 - 5.0);

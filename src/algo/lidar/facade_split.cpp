@@ -49,6 +49,8 @@ double segmentDistance(const glm::dvec2& p, const glm::dvec2& a, const glm::dvec
 struct FloorGrid {
     int cols = 0, rows = 0;
     std::vector<int> count;
+    std::vector<char> shadow;  // empty, or 1 where the cell lies in an occlusion shadow
+    bool shadowed(int c, int r) const { return !shadow.empty() && shadow[static_cast<std::size_t>(r) * cols + c]; }
     int at(int c, int r) const { return count[static_cast<std::size_t>(r) * cols + c]; }
 };
 
@@ -88,6 +90,8 @@ int alignRows(const FloorGrid& a, const FloorGrid& b, int maxShift) {
     return best;
 }
 
+// MI over the cells scanned in both floors: a shadow that neighbouring floors share must not make
+// them look alike.
 double pairMutualInformation(const FloorGrid& a, const FloorGrid& b, int shift) {
     const int rows = std::min(a.rows, b.rows);
     std::vector<int> va, vb;
@@ -96,6 +100,7 @@ double pairMutualInformation(const FloorGrid& a, const FloorGrid& b, int shift) 
     for (int r = 0; r < rows; ++r) {
         const int rb = r + shift;
         for (int c = 0; c < a.cols; ++c) {
+            if (a.shadowed(c, r) || (rb >= 0 && rb < b.rows && b.shadowed(c, rb))) continue;
             va.push_back(a.at(c, r));
             vb.push_back(rb >= 0 && rb < b.rows ? b.at(c, rb) : 0);
         }
@@ -321,8 +326,61 @@ FacadeGrid splitFacade(const std::vector<glm::dvec2>& points, double width, doub
     }
     const std::vector<std::uint32_t> bidx = alphaShapeBoundary(thin, g.alpha);
     const std::vector<glm::dvec2> hull = convexHull(thin);
+    // Occlusion shadows: 4-connected empty cells (cell = 2 alpha: the alpha shape sees no hole much
+    // smaller, and at ~16 points per cell neither random gaps nor the scan-line pattern of a solid
+    // wall leave empty cells) forming a region larger than maxHoleArea, or touching the wall
+    // rectangle's border (outside the scanned wall).
+    const double ecell = 2.0 * g.alpha;
+    const int ec = static_cast<int>(std::ceil(width / ecell)) + 1, er = static_cast<int>(std::ceil(height / ecell)) + 1;
+    std::vector<int> comp(static_cast<std::size_t>(ec) * er, -1);  // -2 occupied, else component id
+    std::vector<char> bigComp;
+    if (p.maxHoleArea > 0) {
+        for (const auto& q : points) {
+            const int cx = static_cast<int>(q.x / ecell), cy = static_cast<int>(q.y / ecell);
+            if (cx >= 0 && cy >= 0 && cx < ec && cy < er) comp[static_cast<std::size_t>(cy) * ec + cx] = -2;
+        }
+        std::vector<int> stack;
+        for (int start = 0; start < ec * er; ++start) {
+            if (comp[start] != -1) continue;
+            const int id = static_cast<int>(bigComp.size());
+            bool border = false;
+            long cells = 0;
+            stack.assign(1, start);
+            comp[start] = id;
+            while (!stack.empty()) {
+                const int k = stack.back();
+                stack.pop_back();
+                ++cells;
+                const int x = k % ec, y = k / ec;
+                border = border || x == 0 || y == 0 || x == ec - 1 || y == er - 1;
+                const int nb[4][2] = {{x - 1, y}, {x + 1, y}, {x, y - 1}, {x, y + 1}};
+                for (const auto& n : nb) {
+                    if (n[0] < 0 || n[1] < 0 || n[0] >= ec || n[1] >= er) continue;
+                    const int kk = n[1] * ec + n[0];
+                    if (comp[kk] == -1) {
+                        comp[kk] = id;
+                        stack.push_back(kk);
+                    }
+                }
+            }
+            bigComp.push_back(border || static_cast<double>(cells) * ecell * ecell > p.maxHoleArea);
+        }
+    }
+    auto nearShadow = [&](const glm::dvec2& q) {
+        if (bigComp.empty()) return false;
+        const int cx = static_cast<int>(q.x / ecell), cy = static_cast<int>(q.y / ecell);
+        for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+                const int x = cx + dx, y = cy + dy;
+                if (x < 0 || y < 0 || x >= ec || y >= er) continue;
+                const int c = comp[static_cast<std::size_t>(y) * ec + x];
+                if (c >= 0 && bigComp[c]) return true;
+            }
+        return false;
+    };
     for (std::uint32_t i : bidx) {
         const glm::dvec2& q = thin[i];
+        if (nearShadow(q)) continue;
         double d = std::numeric_limits<double>::max();
         for (std::size_t k = 0; k < hull.size(); ++k) d = std::min(d, segmentDistance(q, hull[k], hull[(k + 1) % hull.size()]));
         if (d > p.hullDistance) g.boundary.push_back(q);
@@ -377,9 +435,22 @@ FacadeGrid splitFacade(const std::vector<glm::dvec2>& points, double width, doub
 
     // ---- floor confidence: Sim (mutual information with the neighbours) + Coverage ----
     t = Clock::now();
+    const double cell = std::max(p.gridCell, 1.5 * g.spacing);
     std::vector<FloorGrid> grids;
-    for (const FloorRow& f : g.floors) grids.push_back(floorGrid(points, width, f.bottom, f.top, p.gridCell));
-    const int maxShift = static_cast<int>(std::lround(0.5 / p.gridCell));
+    for (const FloorRow& f : g.floors) {
+        grids.push_back(floorGrid(points, width, f.bottom, f.top, cell));
+        FloorGrid& fg = grids.back();
+        if (bigComp.empty()) continue;
+        fg.shadow.assign(fg.count.size(), 0);
+        for (int r = 0; r < fg.rows; ++r)
+            for (int c = 0; c < fg.cols; ++c) {
+                const int cx = std::min(ec - 1, static_cast<int>((c + 0.5) * cell / ecell));
+                const int cy = std::min(er - 1, static_cast<int>((f.bottom + (r + 0.5) * cell) / ecell));
+                const int k = comp[static_cast<std::size_t>(cy) * ec + cx];
+                fg.shadow[static_cast<std::size_t>(r) * fg.cols + c] = k >= 0 && bigComp[k];
+            }
+    }
+    const int maxShift = std::max(1, static_cast<int>(std::lround(0.5 / cell)));
     std::vector<double> mi(static_cast<std::size_t>(std::max(0, nf - 1)), 0.0);
     for (int i = 0; i + 1 < nf; ++i) mi[i] = pairMutualInformation(grids[i], grids[i + 1], alignRows(grids[i], grids[i + 1], maxShift));
     double maxSim = 0, maxCov = 0;
@@ -390,9 +461,22 @@ FacadeGrid splitFacade(const std::vector<glm::dvec2>& points, double width, doub
         if (i > 0) s += mi[i - 1], ++n;
         if (i + 1 < nf) s += mi[i], ++n;
         f.sim = n ? s / n : 0.0;
-        const long occupied = std::count_if(grids[i].count.begin(), grids[i].count.end(), [](int c) { return c > 0; });
-        f.coverage = static_cast<double>(occupied) / static_cast<double>(grids[i].count.size());
-        f.size = static_cast<double>(occupied) * p.gridCell * p.gridCell;
+        if (!bigComp.empty()) {
+            // Scanned area = the band minus the occlusion shadows (and what lies outside the scan):
+            // an opening is scanned — the laser went through its glass — only a shadow is not.
+            long all = 0, scanned = 0;
+            for (int cy = static_cast<int>(f.bottom / ecell); cy < er && cy * ecell < f.top; ++cy)
+                for (int cx = 0; cx < ec && cx * ecell < width; ++cx) {
+                    ++all;
+                    const int c = comp[static_cast<std::size_t>(cy) * ec + cx];
+                    scanned += !(c >= 0 && bigComp[c]);
+                }
+            f.coverage = all ? static_cast<double>(scanned) / static_cast<double>(all) : 0.0;
+        } else {
+            const long occupied = std::count_if(grids[i].count.begin(), grids[i].count.end(), [](int c) { return c > 0; });
+            f.coverage = static_cast<double>(occupied) / static_cast<double>(grids[i].count.size());
+        }
+        f.size = f.coverage * width * (f.top - f.bottom);
         maxSim = std::max(maxSim, f.sim);
         maxCov = std::max(maxCov, f.coverage);
     }
@@ -401,9 +485,14 @@ FacadeGrid splitFacade(const std::vector<glm::dvec2>& points, double width, doub
         f.coverage = maxCov > 0 ? f.coverage / maxCov : 0.0;
         f.confidence = f.sim + f.coverage;
     }
-    for (int i = 0; i < nf; ++i)
-        if (g.floors[i].kind == FloorKind::Regular && (g.confidentFloor < 0 || g.floors[i].confidence > g.floors[g.confidentFloor].confidence))
-            g.confidentFloor = i;
+    // A floor with a visible share of occlusion cannot be the confident floor: its column lines
+    // would miss the shadowed columns, and Sim + Coverage alone let such a floor win (see the header).
+    for (int pass = 0; pass < 2 && g.confidentFloor < 0; ++pass)
+        for (int i = 0; i < nf; ++i) {
+            const FloorRow& f = g.floors[i];
+            if (f.kind != FloorKind::Regular || (pass == 0 && f.coverage < p.confidentMinCoverage)) continue;
+            if (g.confidentFloor < 0 || f.confidence > g.floors[g.confidentFloor].confidence) g.confidentFloor = i;
+        }
     g.ms.confidence = msSince(t);
 
     // ---- vertical splitting on the confident floor, extended over the wall ----
@@ -414,6 +503,19 @@ FacadeGrid splitFacade(const std::vector<glm::dvec2>& points, double width, doub
         for (const auto& q : g.boundary)
             if (q.y >= f.bottom && q.y < f.top) xs.push_back(q.x);
         std::vector<std::uint8_t> fv = verticalSplittingFunction(xs, p.w, 0.0, p.sampleStep, nx);
+        // A run of ones no wider than 2w comes from one or two stray boundary points (a sparse patch
+        // of wall), not from an element, whose run is its width + w: it must not split a zero interval.
+        const std::size_t narrow = static_cast<std::size_t>(std::lround(2 * p.w / p.sampleStep));
+        for (std::size_t i = 0; i < fv.size();) {
+            if (!fv[i]) {
+                ++i;
+                continue;
+            }
+            std::size_t j = i;
+            while (j < fv.size() && fv[j]) ++j;
+            if (i > 0 && j < fv.size() && j - i <= narrow) std::fill(fv.begin() + static_cast<long>(i), fv.begin() + static_cast<long>(j), 0);
+            i = j;
+        }
         std::vector<double> lines = zeroIntervalMedians(fv, 0.0, p.sampleStep);
         if (keep) *keep = std::move(fv);
         return lines;
@@ -432,7 +534,7 @@ FacadeGrid splitFacade(const std::vector<glm::dvec2>& points, double width, doub
             FloorRow& f = g.floors[i];
             if (i == g.confidentFloor || f.kind != FloorKind::Regular || f.size >= p.replicateBelow * conf.size) continue;
             // Translate by the floor offset, refined by the same y alignment used for Sim.
-            const double dy = (f.bottom - conf.bottom) + alignRows(grids[g.confidentFloor], grids[i], maxShift) * p.gridCell;
+            const double dy = (f.bottom - conf.bottom) + alignRows(grids[g.confidentFloor], grids[i], maxShift) * cell;
             f.openings.clear();
             for (Opening2D o : conf.openings) {
                 o.y0 = std::clamp(o.y0 + dy, f.bottom, f.top);
@@ -442,6 +544,41 @@ FacadeGrid splitFacade(const std::vector<glm::dvec2>& points, double width, doub
             }
             f.columnLines = conf.columnLines;
             f.replicated = true;
+        }
+        if (p.replicateTiles && !bigComp.empty()) {
+            auto scannedShare = [&](double x0, double x1, double y0, double y1) {
+                long all = 0, scanned = 0;
+                for (int cy = static_cast<int>(y0 / ecell); cy < er && cy * ecell < y1; ++cy)
+                    for (int cx = static_cast<int>(x0 / ecell); cx < ec && cx * ecell < x1; ++cx) {
+                        ++all;
+                        const int c = comp[static_cast<std::size_t>(cy) * ec + cx];
+                        scanned += !(c >= 0 && bigComp[c]);
+                    }
+                return all ? static_cast<double>(scanned) / static_cast<double>(all) : 1.0;
+            };
+            std::vector<double> ex{0.0};
+            ex.insert(ex.end(), conf.columnLines.begin(), conf.columnLines.end());
+            ex.push_back(width);
+            for (int i = 0; i < nf; ++i) {
+                FloorRow& f = g.floors[i];
+                if (i == g.confidentFloor || f.kind != FloorKind::Regular || f.replicated) continue;
+                const double dy = (f.bottom - conf.bottom) + alignRows(grids[g.confidentFloor], grids[i], maxShift) * cell;
+                for (std::size_t j = 0; j + 1 < ex.size(); ++j) {
+                    const double mine = scannedShare(ex[j], ex[j + 1], f.bottom, f.top);
+                    const double ref = scannedShare(ex[j], ex[j + 1], conf.bottom, conf.top);
+                    if (mine >= p.replicateBelow * ref) continue;
+                    auto inTile = [&](const Opening2D& o) { const double c = 0.5 * (o.x0 + o.x1); return c >= ex[j] && c < ex[j + 1]; };
+                    f.openings.erase(std::remove_if(f.openings.begin(), f.openings.end(), inTile), f.openings.end());
+                    for (Opening2D o : conf.openings) {
+                        if (!inTile(o)) continue;
+                        o.y0 = std::clamp(o.y0 + dy, f.bottom, f.top);
+                        o.y1 = std::clamp(o.y1 + dy, f.bottom, f.top);
+                        o.replicated = true;
+                        if (o.y1 > o.y0) f.openings.push_back(o);
+                    }
+                    ++f.replicatedTiles;
+                }
+            }
         }
     }
     return g;

@@ -22,13 +22,29 @@ struct SplitParams {
     double w = 0.3;          // Eq. 2 window (metres between adjacent elements horizontally)
     double alpha = 0.0;      // alpha-shape radius in metres; 0 = from the point spacing (2 × spacing, ≥ 0.05)
     double hullDistance = 0.5;    // d: boundary points this close to the convex hull are dropped
+    /// Empty regions larger than this (m²) are occlusion shadows (trees, cars), not openings: their
+    /// outline points are dropped too, so they neither make floor lines nor column lines (an
+    /// extension of the paper, which only removes the outer boundary; 0 = off). Shop windows are
+    /// ~6 m²; a façade with larger glass areas needs a larger value.
+    double maxHoleArea = 12.0;
     double sampleStep = 0.01;     // sweep step of both functions
     double minFloorHeight = 2.0;  // slices thinner than this are not floors
-    double gridCell = 0.05;       // occupancy grid for Sim and Coverage
+    /// Occupancy grid for Sim and Coverage: the paper's 5 cm, but at least 1.5 × the point spacing —
+    /// on a scan sparser than the cell, "occupied" measures the point density, not what was scanned,
+    /// and the nearer (denser) floors would always look best covered.
+    double gridCell = 0.05;
     double replicateBelow = 0.7;  // floors smaller than this share of the confident floor are replaced
+    /// Only floors with at least this share of the best coverage may be the confident floor (the
+    /// paper wants it "free of outliers, occlusions and noises"; Sim + Coverage alone picked a floor
+    /// under a tree crown in the Fig. 16 test, docs/lidar_facade_split.md). 0 = the paper's argmax.
+    double confidentMinCoverage = 0.9;
     bool groundFloor = false;     // model the lowest floor separately (own column lines, kind "ground")
     bool topFloor = false;        // the same for the highest floor
     bool replicate = true;        // floor replication on/off (off: for comparisons)
+    /// The same 70 % rule one level down (an extension): in a floor that is kept, a tile whose scanned
+    /// share is under replicateBelow of the confident floor's tile in the same column gets that
+    /// tile's opening. A crown hiding two windows of an otherwise well-scanned floor is then restored.
+    bool replicateTiles = true;
     /// Move each accepted minimum of F(L_H) to the middle of the emptiest stretch of boundary points
     /// within ±h/2 of it (the longest run of 1 cm bins holding at most gapFraction of the fullest
     /// bin there). Eq. 1's window is cut off at h/2, so when h exceeds the gap between element rows
@@ -54,8 +70,9 @@ struct FloorRow {
     std::vector<double> columnLines;  // used on this floor
     double sim = 0.0, coverage = 0.0;  // normalised to their largest values
     double confidence = 0.0;           // sim + coverage
-    double size = 0.0;                 // occupied grid cells (scanned area, m²)
+    double size = 0.0;                 // scanned area, m² (coverage × band area)
     bool replicated = false;
+    int replicatedTiles = 0;  // tiles of a kept floor replaced by the confident floor's (tile-level rule)
     FloorKind kind = FloorKind::Regular;
     std::vector<Opening2D> openings;  // per tile (column), when the tile holds one
 };

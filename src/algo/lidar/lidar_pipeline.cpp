@@ -71,6 +71,7 @@ nlohmann::json pipelineToJson(const PipelineResult& result, const glm::dvec3& wo
                               {"coverage", row.coverage},
                               {"size", row.size},
                               {"replicated", row.replicated},
+                              {"replicated_tiles", row.replicatedTiles},
                               {"kind", toString(row.kind)},
                               {"openings", openings}});
         }
