@@ -132,8 +132,10 @@ void registerModelActions(ActionRegistry& r) {
                    return;
                }
                std::vector<NodeId> targets = shapesFrom(s, a, 0);
-               if (targets.size() == 1) targets = correspondingShapes(s.document(), targets[0], s.syncScope());
-               splitRelative(s.undoStack(), targets, d, a.numbers("rel"), targets.size() > 1 ? "Group split" : "Split");
+               const bool sync = targets.size() == 1 && s.syncScope().syncGroup != kNoGroup;
+               if (sync) targets = correspondingShapes(s.document(), targets[0], s.syncScope());
+               splitRelative(s.undoStack(), targets, d, a.numbers("rel"),
+                             targets.size() == 1 ? "Split" : sync ? "Sync-split" : "Group split");
            }});
     r.add({"move-line", "Move split line", "move-line SHAPE index=I at=POS", "Moves split line I of a shape; synchronized over the active sync-group.", "",
            OpCategory::Split, hasDocument, [](Session& s, const ActionArgs& a) {
