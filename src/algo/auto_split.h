@@ -97,7 +97,7 @@ AutoSplitParams defaultAutoSplitParams(AutoSplitMode mode);
 /// tests and the benchmark. Throws InvalidArgumentError for an empty image.
 std::vector<float> lowFrequencyImage(const ImageRgb8& image, bool exact);
 
-/// Largest number of rows (all regions together) accepted: the distance matrix is rows² doubles.
+/// Largest number of rows (all regions together) accepted: the distance and working matrices are rows² floats each.
 inline constexpr int kAutoSplitMaxRows = 8192;
 
 /// Throws InvalidArgumentError for an empty region list, a region that is empty or not inside the
