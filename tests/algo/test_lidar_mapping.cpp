@@ -1,0 +1,117 @@
+// Local mapping (Peethambaran & Wang 2017, Sections 3 and 4.1) and the LiDAR actions: a displaced
+// coarse model is pushed back onto the scan, ICP recovers a known shift, a lone scan gets a fitted
+// box, and facade-split / facade-resplit are single undo steps.
+
+#include "algo/algo_actions.h"
+#include "algo/lidar/lidar_pipeline.h"
+#include "algo/lidar/wall_mapping.h"
+#include "algo/synth/ground_truth.h"
+#include "model/error.h"
+#include "model/project_file.h"
+#include "model/session.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+using namespace fenestra;
+using namespace fenestra::lidar;
+
+namespace {
+
+synth::SynthOutput scan(std::size_t points = 80000) {
+    synth::BuildingSpec b;
+    b.width = 24.0;
+    b.depth = 12.0;
+    b.floorHeights = {3.2, 3.2, 3.2, 3.2, 3.2};
+    b.walls[0].grid = {6, 1.4, 1.8, 0.7, 0.25, {}, {}};
+    synth::SynthSettings s;
+    s.scan.targetPoints = points;
+    s.scan.sigma = 0.02;
+    s.occluders = synth::OccluderPreset::None;
+    return synth::synthesize(b, s);
+}
+
+}  // namespace
+
+TEST(LidarMapping, DisplacedModelIsRectifiedOntoTheScan) {
+    const auto sc = scan();
+    Mesh m = sc.coarse;
+    // Pull the front wall (y = 0 in the building frame, faces 0) 0.6 m back into the building.
+    for (auto& v : m.vertices)
+        if (std::abs(v.y - sc.coarse.vertices[0].y) < 1e-9) v.y += 0.6;
+    const PipelineResult r = runFacadeSplit(sc.scan.cloud, m, PipelineParams{});
+    ASSERT_EQ(r.walls.size(), 1u);
+    EXPECT_EQ(r.walls[0].wall.face, 0);
+    EXPECT_NEAR(std::abs(r.walls[0].wall.shift), 0.6, 0.03);
+    EXPECT_EQ(r.walls[0].grid.floors.size(), 5u);
+    // The rectified model's front face lies on the scan's wall again.
+    double y = 0;
+    for (auto vi : r.mapping.rectified.faces[0]) y += r.mapping.rectified.vertices[vi].y / 4.0;
+    EXPECT_NEAR(y, sc.coarse.vertices[0].y, 0.03);
+}
+
+TEST(LidarMapping, IcpRecoversAShift) {
+    const auto sc = scan(40000);
+    PointCloud moved = sc.scan.cloud;
+    // The street scanner sees the front wall and the ground only, so x (along the wall) is not
+    // observable (corner points then drift it); the shift is across the wall and up.
+    for (auto& p : moved.positions) p += glm::vec3(0.0f, -0.2f, 0.1f);
+    const glm::dmat4 M = registerToMesh(moved, sc.coarse);
+    const glm::dvec3 t(M[3]);
+    EXPECT_NEAR(M[0][0], 1.0, 1e-4) << "no yaw";
+    EXPECT_NEAR(t.y, 0.2, 0.05);
+    EXPECT_NEAR(t.z, -0.1, 0.05);
+    EXPECT_THROW(registerToMesh(PointCloud{}, sc.coarse), InvalidArgumentError);
+}
+
+TEST(LidarMapping, LoneScanGetsAFittedBox) {
+    const auto sc = scan();
+    const PipelineResult r = runFacadeSplit(sc.scan.cloud, std::nullopt, PipelineParams{});
+    ASSERT_EQ(r.walls.size(), 1u);
+    EXPECT_TRUE(r.meshFromScan);
+    EXPECT_NEAR(r.walls[0].wall.frame.normal.y, -1.0, 0.01) << "outward = towards the street";
+    EXPECT_EQ(r.walls[0].grid.floors.size(), 5u);
+    EXPECT_EQ(r.walls[0].grid.columnLines.size(), 5u);
+}
+
+TEST(LidarActions, FacadeSplitAndResplitAreSingleUndoSteps) {
+    const auto sc = scan();
+    const auto dir = std::filesystem::temp_directory_path() / "fenestra_lidar_actions_test";
+    std::filesystem::create_directories(dir);
+    Session s;
+    ScanLayer layer;
+    layer.id = s.document().scans().allocateId();
+    layer.name = "scan.ply";
+    layer.cloud = std::make_shared<PointCloud>(sc.scan.cloud);
+    s.document().scans().add(layer);
+    ScanLayer mesh;
+    mesh.id = s.document().scans().allocateId();
+    mesh.name = "coarse.obj";
+    mesh.mesh = std::make_shared<Mesh>(sc.coarse);
+    s.document().scans().add(mesh);
+    s.setProjectPath((dir / "p.fenestra").string());
+    const ActionRegistry reg = makeStandardActions();
+    ActionArgs a;
+    reg.run(s, "facade-split", a, 0.0);
+    ASSERT_EQ(s.document().facades().size(), 1u);
+    EXPECT_EQ(s.undoStack().size(), 1u);
+    const NodeId root = s.document().facades()[0].root;
+    EXPECT_EQ(s.document().tree().shape(root).children.size(), 5u);
+    const std::string afterSplit = canonicalDump(s.document());
+    // A much larger h merges floors: the re-split replaces the tree as one step, undo restores it.
+    ActionArgs b;
+    b.positional = {"0"};
+    b.named = {{"h", "2.0"}, {"w", "3.0"}};
+    reg.run(s, "facade-resplit", b, 1.0);
+    EXPECT_EQ(s.undoStack().size(), 2u);
+    const auto& kids = s.document().tree().shape(root).children;
+    ASSERT_FALSE(kids.empty());
+    EXPECT_LT(s.document().tree().shape(kids[0]).children.size(), 6u) << "w = 3 m closes the gaps between windows";
+    s.undoStack().undo();
+    EXPECT_EQ(canonicalDump(s.document()), afterSplit);
+    s.undoStack().redo();
+    s.undoStack().undo();
+    EXPECT_EQ(canonicalDump(s.document()), afterSplit);
+    std::filesystem::remove_all(dir);
+}
