@@ -317,7 +317,12 @@ FacadeGrid splitFacade(const std::vector<glm::dvec2>& points, double width, doub
                 const std::size_t k = static_cast<std::size_t>((q.y - y0) / cell) * cols + static_cast<std::size_t>((q.x - x0) / cell);
                 if (!taken[k]) {
                     taken[k] = 1;
-                    thin.push_back(q);
+                    // A tiny deterministic jitter (1e-3 of a cell): scanners sample on regular angular
+                    // grids, and co-circular points send the Delaunay predicates to exact arithmetic.
+                    const std::uint64_t hsh = (k + 1) * 0x9E3779B97F4A7C15ull;
+                    const double jx = (static_cast<double>(hsh >> 40) / 16777216.0 - 0.5) * 1e-3 * cell;
+                    const double jy = (static_cast<double>((hsh >> 16) & 0xFFFFFF) / 16777216.0 - 0.5) * 1e-3 * cell;
+                    thin.push_back({q.x + jx, q.y + jy});
                 }
             }
         } else {
