@@ -18,6 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -53,6 +54,9 @@ int run(const Options& o) {
     }
     nlohmann::json j = lidar::pipelineToJson(result, cloud.origin);
     if (!o.project.empty()) {
+        const auto dir = std::filesystem::absolute(o.project).parent_path();
+        std::error_code ec;
+        std::filesystem::create_directories(dir, ec);  // a failure shows up as the raster's IoError
         Session session;
         lidar::addWallFacades(session.undoStack(), result, cloud, o.project, "wall");
         saveProject(session.document(), o.project);
