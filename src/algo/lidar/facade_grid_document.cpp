@@ -46,13 +46,25 @@ ImageRgb8 rasterizeWall(const std::vector<glm::dvec2>& points, const std::vector
         if (!depths.empty()) depth[k] += depths[i];
     }
     ImageRgb8 img(W, H);
-    for (std::size_t k = 0; k < count.size(); ++k) {
-        if (count[k] == 0) continue;
-        img.data[3 * k + 0] = static_cast<std::uint8_t>(std::min(255, 64 * count[k]));
-        const double dm = depth[k] / count[k];
-        img.data[3 * k + 1] = static_cast<std::uint8_t>(std::clamp(128.0 + 255.0 * dm, 0.0, 255.0));
-        img.data[3 * k + 2] = 255;
-    }
+    // Points sparser than the pixels would leave a dark speckle: each filled pixel is splatted over
+    // the neighbourhood a point stands for (half the point spacing), so walls read as surfaces and
+    // openings and shadows as the holes they are.
+    const int r = std::max(0, static_cast<int>(std::lround(0.5 * estimateSpacing(points) / m)));
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            const std::size_t k = static_cast<std::size_t>(y) * W + x;
+            if (count[k] == 0) continue;
+            const double dm = depth[k] / count[k];
+            const auto red = static_cast<std::uint8_t>(std::min(255, 96 + 40 * count[k]));
+            const auto green = static_cast<std::uint8_t>(std::clamp(128.0 + 255.0 * dm, 0.0, 255.0));
+            for (int yy = std::max(0, y - r); yy <= std::min(H - 1, y + r); ++yy)
+                for (int xx = std::max(0, x - r); xx <= std::min(W - 1, x + r); ++xx) {
+                    std::uint8_t* px = &img.data[3 * (static_cast<std::size_t>(yy) * W + xx)];
+                    px[0] = std::max(px[0], red);
+                    px[1] = green;
+                    px[2] = 255;
+                }
+        }
     return img;
 }
 

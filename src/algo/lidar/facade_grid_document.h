@@ -3,9 +3,10 @@
 // shape tree wall → floors → tiles, the wall's 2-D points a raster image beside the project, and
 // the wall frame the façade's WallFrame, so every tool of the image modeler works on it.
 //
-// Raster: pixel (px, py) ↔ wall point (x, y) = (px·m, height − py·m), m = metresPerPixel; the
-// façade's WallFrame maps it to the scan (WORLD coordinates). Channels: red = point density
-// (saturating at 4 points per pixel), green = depth in front of (+) / behind (−) the wall plane
+// Raster: pixel (px, py) ↔ wall point (x, y) = (px·m, H·m − py·m), m = metresPerPixel, H the raster's
+// height in pixels; the façade's WallFrame maps it to the scan (WORLD coordinates). Every point is
+// splatted over half the point spacing. Channels: red = point density (96 + 40 per point, saturating),
+// green = depth in front of (+) / behind (−) the wall plane
 // (128 = on the plane, ±0.5 m full scale), blue = 255 where any point fell.
 
 #include "algo/image.h"
