@@ -19,6 +19,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 
@@ -313,8 +314,8 @@ TEST(LidarFacadeDocument, WallBecomesAnEditableFacade) {
     splitAt(s.undoStack(), tiles[1], SplitDirection::Horizontal, t1.y + 0.25 * t1.h, SyncScope{g});
     for (NodeId t : tiles) {
         ASSERT_EQ(doc.tree().shape(t).children.size(), 2u);
-        const Rect r = doc.tree().shape(t).rect;
-        EXPECT_NEAR(doc.tree().splitPositions(t)[0], r.y + 0.25 * r.h, 1e-6);
+        const Rect tr = doc.tree().shape(t).rect;
+        EXPECT_NEAR(doc.tree().splitPositions(t)[0], tr.y + 0.25 * tr.h, 1e-6);
     }
     // A wrong floor line moved by hand, then undone.
     const double y0 = doc.tree().splitPositions(roots[0])[0];
