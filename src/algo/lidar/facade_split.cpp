@@ -296,7 +296,7 @@ FacadeGrid splitFacade(const std::vector<glm::dvec2>& points, double width, doub
     // ---- boundary points (alpha shape minus those near the convex hull) ----
     auto t = Clock::now();
     g.spacing = estimateSpacing(points);
-    g.alpha = p.alpha > 0 ? p.alpha : std::max(0.05, 2.0 * g.spacing);
+    g.alpha = p.alpha > 0 ? p.alpha : std::max(0.1, 2.0 * g.spacing);
     // One point per alpha/2 cell: the alpha disc cannot slip between such points, so the holes the
     // alpha shape sees are unchanged, while dense scans (4.7 M points) shrink to what the wall area
     // needs — the Delaunay triangulation dominates otherwise.

@@ -20,7 +20,7 @@ namespace fenestra::lidar {
 struct SplitParams {
     double h = 2.0;          // Eq. 1 weight window (metres between adjacent elements vertically)
     double w = 0.3;          // Eq. 2 window (metres between adjacent elements horizontally)
-    double alpha = 0.0;      // alpha-shape radius in metres; 0 = from the point spacing (2 × spacing, ≥ 0.05)
+    double alpha = 0.0;      // alpha-shape radius in metres; 0 = from the point spacing (2 × spacing, ≥ 0.1)
     double hullDistance = 0.5;    // d: boundary points this close to the convex hull are dropped
     /// Empty regions larger than this (m²) are occlusion shadows (trees, cars), not openings: their
     /// outline points are dropped too, so they neither make floor lines nor column lines (an
