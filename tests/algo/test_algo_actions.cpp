@@ -6,6 +6,8 @@
 #include "model/error.h"
 #include "model/project_file.h"
 
+#include "common/temp_dir.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -13,17 +15,10 @@
 #include <sstream>
 
 using namespace fenestra;
+using fenestra::test::TempDir;
 namespace fs = std::filesystem;
 
 namespace {
-
-struct TempDir {
-    fs::path path = fs::temp_directory_path() / ("fenestra_algo_" + std::to_string(::getpid()) + "_" +
-                                                 ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    TempDir() { fs::create_directories(path); }
-    ~TempDir() { fs::remove_all(path); }
-    std::string file(const std::string& n) const { return (path / n).string(); }
-};
 
 // Wall with windows at rows [100,200) and [300,400), columns [100,300) and [500,700); each window
 // has a light transom through its centre, and everything a little noise (NCC needs
@@ -90,7 +85,7 @@ TEST(AlgoActions, ScriptedAutoSplitFindsTheWindowBandsAndExports) {
         "export-obj out.obj\n"
         "export-labels labels.png\n"
         "save p.fenestra\n";
-    runScript(r, s, parseScript(script, "t.txt", d.path.string()), "t.txt");
+    runScript(r, s, parseScript(script, "t.txt", d.path().string()), "t.txt");
     const Document& doc = s.document();
     EXPECT_EQ(doc.tree().splitPositions(doc.facades()[0].root), (std::vector<double>{100, 200, 300, 400}));
     EXPECT_EQ(doc.tree().splitPositions(doc.nodeAtPath("0/1")), (std::vector<double>{100, 300, 500, 700}));
@@ -131,7 +126,7 @@ TEST(AlgoActions, SyncAutoSplitKeepsTheGroupInStep) {
                           "split 0/3 dir=v rel=0.0625,0.4375\n"
                           "sync-group-create name=cells 0/1/1 0/3/1\n"
                           "autosplit 0/1/1 dir=v k=2\n",
-                          "t", d.path.string()),
+                          "t", d.path().string()),
               "t");
     const Document& doc = s.document();
     ASSERT_EQ(doc.groups().size(), 1u);
@@ -149,7 +144,7 @@ TEST(AlgoActions, BadInputIsRefusedAndChangesNothing) {
     Session s;
     const ActionRegistry r = makeStandardActions();
     ActionArgs open;
-    open.baseDir = d.path.string();
+    open.baseDir = d.path().string();
     open.positional = {"missing.png"};
     EXPECT_THROW(r.run(s, "open-image", open), IoError);
     std::ofstream(d.file("corrupt.png")) << "not a png at all";

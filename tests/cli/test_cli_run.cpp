@@ -5,6 +5,8 @@
 #include "model/atomic_file.h"
 #include "model/project_file.h"
 
+#include "common/temp_dir.h"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -16,14 +18,6 @@ using namespace fenestra::test;
 namespace fs = std::filesystem;
 
 namespace {
-
-struct TempDir {
-    fs::path path = fs::temp_directory_path() / ("fenestra_cli_" + std::to_string(::getpid()) + "_" +
-                                                 ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    TempDir() { fs::create_directories(path); }
-    ~TempDir() { fs::remove_all(path); }
-    std::string file(const std::string& n) const { return (path / n).string(); }
-};
 
 const std::string kSample = std::string(FENESTRA_SOURCE_DIR) + "/assets/facade_sample.png";
 

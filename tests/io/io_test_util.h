@@ -1,6 +1,7 @@
 #pragma once
-// Helpers for the io tests: a per-test temporary directory and raw file writing.
+// Helpers for the io tests: raw file writing (TempDir comes from common/temp_dir.h).
 
+#include "common/temp_dir.h"
 #include "model/error.h"
 
 #include <gtest/gtest.h>
@@ -13,23 +14,6 @@
 #include <string>
 
 namespace fenestra::test {
-
-class TempDir {
-public:
-    TempDir() {
-        std::random_device rd;
-        m_path = std::filesystem::temp_directory_path() / ("fenestra_io_test_" + std::to_string(rd()) + std::to_string(rd()));
-        std::filesystem::create_directories(m_path);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        std::filesystem::remove_all(m_path, ec);
-    }
-    std::string file(const std::string& name) const { return (m_path / name).string(); }
-
-private:
-    std::filesystem::path m_path;
-};
 
 inline void writeBytes(const std::string& path, const std::string& bytes) {
     std::ofstream out(path, std::ios::binary);

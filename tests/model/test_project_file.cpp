@@ -5,6 +5,8 @@
 #include "model/error.h"
 #include "model/project_file.h"
 
+#include "common/temp_dir.h"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -16,14 +18,6 @@ using namespace fenestra::test;
 namespace fs = std::filesystem;
 
 namespace {
-
-struct TempDir {
-    fs::path path = fs::temp_directory_path() / ("fenestra_test_" + std::to_string(::getpid()) + "_" +
-                                                 ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    TempDir() { fs::create_directories(path); }
-    ~TempDir() { fs::remove_all(path); }
-    std::string file(const std::string& name) const { return (path / name).string(); }
-};
 
 void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
@@ -68,7 +62,7 @@ TEST(ProjectFile, SaveIsAtomicAndLeavesNoTemporaryFiles) {
     write(dir.file("p.fenestra"), "old content");
     saveProject(s.document(), dir.file("p.fenestra"));
     int files = 0;
-    for (const auto& e : fs::directory_iterator(dir.path)) files += e.is_regular_file() ? 1 : 0;
+    for (const auto& e : fs::directory_iterator(dir.path())) files += e.is_regular_file() ? 1 : 0;
     EXPECT_EQ(files, 1);
     EXPECT_THROW(saveProject(s.document(), dir.file("no/such/dir/p.fenestra")), IoError);
 }
@@ -93,7 +87,7 @@ TEST(ProjectFile, BadFilesGiveTheDocumentedErrors) {
 TEST(ProjectFile, StructuralErrorsNameTheLocation) {
     TempDir dir;
     Session s = richSession(dir.file("photo.png"));
-    auto j = documentToJson(s.document(), dir.path.string());
+    auto j = documentToJson(s.document(), dir.path().string());
     auto expectParseError = [&](nlohmann::json bad, const std::string& fragment) {
         write(dir.file("bad.fenestra"), bad.dump());
         try {
