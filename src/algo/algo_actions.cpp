@@ -99,7 +99,7 @@ void registerAlgoActions(ActionRegistry& r, std::shared_ptr<ImageCache> images) 
            "Clusters the rows (h) or columns (v) of the given/selected shapes into k kinds and splits where the kind changes; several shapes form a meta-image.",
            "A", OpCategory::Split, [](const Session& s) { return !s.document().facades().empty(); },
            [images](Session& s, const ActionArgs& a) {
-               AutoSplitParams p = defaultAutoSplitParams(modeFromString(a.stringOr("mode", "paper")));
+               AutoSplitParams p = defaultAutoSplitParams(modeFromString(a.stringOr("mode", "improved")));
                p.k = a.integerOr("k", p.k);
                p.lambda = a.numberOr("lambda", p.lambda);
                autoSplitShapes(s, *images, a.shapesOrSelection(s), a.direction(), p);
