@@ -55,7 +55,7 @@ struct AutoSplitSettings {
     SplitDirection direction = SplitDirection::Horizontal;
     int k = 2;
     float lambda = -1.0f;  // < 0: the mode's default
-    int mode = 0;          // 0 paper, 1 improved
+    int mode = 1;          // 0 paper, 1 improved (the default: better on real photos, docs/autosplit.md)
 };
 
 class Studio {

@@ -220,12 +220,28 @@ TEST(RealWindow, XdotoolSplitUndoSave) {
         EXPECT_EQ(sh("xdotool " + c), 0) << c;
         std::this_thread::sleep_for(std::chrono::milliseconds(400));
     };
+    // The studio logs every action it ran (--verbose); wait for it rather than for a fixed time, so
+    // a loaded machine (slow llvmpipe frames) cannot reorder the test's expectations.
+    const std::string logPath = (workDir() / "xdotool.log").string();
+    auto waitForLog = [&](const std::string& needle, int count) {
+        for (int i = 0; i < 150; ++i) {
+            const std::string text = fs::exists(logPath) ? readFile(logPath) : std::string();
+            int n = 0;
+            for (auto pos = text.find(needle); pos != std::string::npos; pos = text.find(needle, pos + 1)) ++n;
+            if (n >= count) return true;
+            std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        }
+        return false;
+    };
     step("mousemove --window " + wid + " " + screen(240, 180));
     step("key h");
     step("click 1");                                            // split the façade at y ≈ 180
+    ASSERT_TRUE(waitForLog("ran split", 1)) << readFile(logPath);
     step("mousemove --window " + wid + " " + screen(240, 270));
     step("click 1");                                            // split the lower half at y ≈ 270
+    ASSERT_TRUE(waitForLog("ran split", 2)) << readFile(logPath);
     step("key ctrl+z");                                         // undo the second split
+    ASSERT_TRUE(waitForLog("ran undo", 1)) << readFile(logPath);
     step("key ctrl+s");
     for (int i = 0; i < 30 && !fs::exists(proj); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(200));
     step("key ctrl+q");
