@@ -35,7 +35,11 @@ Timing measure(int n, F&& f) {
 
 std::string rel(int parts) {
     std::string s;
-    for (int i = 1; i < parts; ++i) s += (s.empty() ? "" : ",") + std::to_string(double(i) / parts);
+    for (int i = 1; i < parts; ++i) {
+        // Appended piecewise: `"," + std::to_string(...)` trips GCC 12's false -Wrestrict (PR 105651).
+        if (!s.empty()) s += ',';
+        s += std::to_string(double(i) / parts);
+    }
     return s;
 }
 
