@@ -24,12 +24,12 @@ rm -f "$out/facade_sample.fenestra"
 "$cli" run "$out/facade_sample.fenestra" "$root/assets/sample_session.txt"
 "$cli" export "$out/facade_sample.fenestra" --obj "$out/facade_sample.obj" --labels "$out/facade_sample_labels.png"
 
-# 2. Laser scan: the bundled synthetic street-level scan and its coarse building.
+# 2. Laser scan: the bundled synthetic street-level scan and its coarse building, split into
+#    floors and tiles; the walls become editable façades of a project (open it in the studio).
 "$cli" info "$root/assets/scans/scan.ply"
 "$cli" info "$root/assets/scans/coarse.obj"
-if "$cli" facade-split --help >/dev/null 2>&1; then
-  "$cli" facade-split --scan "$root/assets/scans/scan.ply" --mesh "$root/assets/scans/coarse.obj" --json "$out/facade_split.json"
-fi
+"$cli" facade-split --scan "$root/assets/scans/scan.ply" --mesh "$root/assets/scans/coarse.obj" \
+  --json "$out/facade_split.json" --project "$out/scan_facades.fenestra"
 
 echo
 echo "Outputs are in $out:"
