@@ -36,8 +36,9 @@ Bounds boundsOf(const PointCloud& cloud) {
     return b;
 }
 
-// Spreads the low 21 bits of v so that bit i lands at bit 3i (Morton interleave).
-std::uint64_t spread3(std::uint64_t v) {
+}  // namespace
+
+std::uint64_t mortonSpread3(std::uint64_t v) {
     v &= 0x1FFFFF;
     v = (v | v << 32) & 0x1F00000000FFFFull;
     v = (v | v << 16) & 0x1F0000FF0000FFull;
@@ -47,7 +48,17 @@ std::uint64_t spread3(std::uint64_t v) {
     return v;
 }
 
-}  // namespace
+void radixSortByHigh32(std::vector<std::uint64_t>& keys) {
+    std::vector<std::uint64_t> tmp(keys.size());
+    for (int pass = 0; pass < 4; ++pass) {
+        const int shift = 32 + 8 * pass;
+        std::size_t count[257] = {};
+        for (std::uint64_t k : keys) ++count[((k >> shift) & 0xFF) + 1];
+        for (int i = 0; i < 256; ++i) count[i + 1] += count[i];
+        for (std::uint64_t k : keys) tmp[count[(k >> shift) & 0xFF]++] = k;
+        keys.swap(tmp);
+    }
+}
 
 double estimatePointSpacing(const PointCloud& cloud, int k, int samples) {
     const std::size_t n = cloud.size();
@@ -137,30 +148,19 @@ std::vector<std::uint32_t> lodOrder(const PointCloud& cloud, std::uint64_t seed)
     constexpr int kDepth = 10;
     const float scale = static_cast<float>((1u << kDepth) - 1) / extent;
 
-    // Key = 30-bit Morton code << 32 | index, radix-sorted on the code (4 passes of 8 bits):
-    // ~4x faster than std::sort on 5 M points.
+    // Key = 30-bit Morton code << 32 | index, radix-sorted on the code.
     std::vector<std::uint64_t> keys(n);
     for (std::size_t i = 0; i < n; ++i) {
         const glm::vec3& p = cloud.positions[i];
         std::uint64_t code = 0xFFFFFFFFull;  // non-finite points go last (they are never drawn anyway)
         if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) {
             const glm::vec3 q = glm::clamp((p - b.min) * scale, glm::vec3(0.0f), glm::vec3(float((1u << kDepth) - 1)));
-            code = spread3(static_cast<std::uint64_t>(q.x)) | spread3(static_cast<std::uint64_t>(q.y)) << 1 |
-                   spread3(static_cast<std::uint64_t>(q.z)) << 2;
+            code = mortonSpread3(static_cast<std::uint64_t>(q.x)) | mortonSpread3(static_cast<std::uint64_t>(q.y)) << 1 |
+                   mortonSpread3(static_cast<std::uint64_t>(q.z)) << 2;
         }
         keys[i] = code << 32 | static_cast<std::uint64_t>(i);
     }
-    {
-        std::vector<std::uint64_t> tmp(n);
-        for (int pass = 0; pass < 4; ++pass) {
-            const int shift = 32 + 8 * pass;
-            std::size_t count[257] = {};
-            for (std::uint64_t k : keys) ++count[((k >> shift) & 0xFF) + 1];
-            for (int i = 0; i < 256; ++i) count[i + 1] += count[i];
-            for (std::uint64_t k : keys) tmp[count[(k >> shift) & 0xFF]++] = k;
-            keys.swap(tmp);
-        }
-    }
+    radixSortByHigh32(keys);
 
     // In Morton order the points of one cell at any level are contiguous, so a point represents
     // its level-l cell exactly when it differs from its predecessor above the level-l bits. The

@@ -92,32 +92,6 @@ namespace {
 
 constexpr std::uint32_t kClusterSize = 16;
 
-std::uint64_t spread3(std::uint64_t v) {
-    v &= 0x3FF;
-    v = (v | v << 16) & 0x30000FFull;
-    v = (v | v << 8) & 0x300F00Full;
-    v = (v | v << 4) & 0x30C30C3ull;
-    v = (v | v << 2) & 0x9249249ull;
-    return v;
-}
-
-// LSD radix sort of (30-bit code << 32 | index) on the code bits: 4 passes of 8 bits.
-void radixSortByHigh32(std::vector<std::uint64_t>& keys) {
-    std::vector<std::uint64_t> tmp(keys.size());
-    for (int pass = 0; pass < 4; ++pass) {
-        const int shift = 32 + 8 * pass;
-        std::size_t count[257] = {};
-        for (std::uint64_t k : keys) ++count[((k >> shift) & 0xFF) + 1];
-        for (int i = 0; i < 256; ++i) count[i + 1] += count[i];
-        for (std::uint64_t k : keys) tmp[count[(k >> shift) & 0xFF]++] = k;
-        keys.swap(tmp);
-    }
-}
-
-}  // namespace
-
-namespace {
-
 void buildClusters(const PointCloud& cloud, const glm::vec3& shift, SceneGeometry& geo) {
     glm::vec3 lo(std::numeric_limits<float>::max()), hi(std::numeric_limits<float>::lowest());
     for (const glm::vec3& p : cloud.positions)
@@ -133,7 +107,7 @@ void buildClusters(const PointCloud& cloud, const glm::vec3& shift, SceneGeometr
         const glm::vec3& p = cloud.positions[i];
         if (!finite(p)) continue;  // never hit
         const glm::uvec3 q((p - lo) * scale);
-        const std::uint64_t code = spread3(q.x) | spread3(q.y) << 1 | spread3(q.z) << 2;
+        const std::uint64_t code = mortonSpread3(q.x) | mortonSpread3(q.y) << 1 | mortonSpread3(q.z) << 2;
         keys.push_back(code << 32 | i);
     }
     radixSortByHigh32(keys);
