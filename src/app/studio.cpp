@@ -4,6 +4,7 @@
 
 #include "algo/rectify.h"
 #include "app/facade_view.h"
+#include "io/scan_layer_io.h"
 #include "model/actions/script.h"
 #include "model/atomic_file.h"
 #include "model/error.h"
@@ -122,10 +123,17 @@ Studio::~Studio() {
 
 // ---- actions ---------------------------------------------------------------------------------
 
+void Studio::loadProjectScans() {
+    // The model reads projects without point-cloud files; the scans they name load here.
+    for (const std::string& problem : resolveScanLayers(m_session.document()))
+        log(LogEntry::Error, problem + " (the scan stays in the project and is saved back unchanged)");
+}
+
 bool Studio::runAction(const std::string& id, const ActionArgs& args) {
     try {
         m_actions.run(m_session, id, args);
         m_session.pruneSelection();
+        if (id == "open") loadProjectScans();
         if (m_options.verbose) {
             std::string line = "ran " + id;
             for (const auto& w : args.positional) line += " " + w;
@@ -322,6 +330,7 @@ bool Studio::recoveryAvailable() const {
 bool Studio::recoverLastSession() {
     try {
         m_session.replaceDocument(loadProject(recoveryPath()), "");
+        loadProjectScans();
         log(LogEntry::Info, "recovered the last session from " + recoveryPath() + " (save it under a name)");
         if (auto* v = dynamic_cast<FacadeView*>(view("Façade"))) v->fit();
         requestRedraw();

@@ -134,6 +134,8 @@ public:
     void discardRecovery();
 
 private:
+    /// Loads the scan layers an opened project names (io/scan_layer_io.h); problems go to the log.
+    void loadProjectScans();
     void buildUi();
     void menuBar();
     void toolbarWindow(const StudioLayout& l);

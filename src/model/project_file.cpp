@@ -205,6 +205,19 @@ json documentToJson(const Document& doc, const std::string& baseDir) {
     json groups = json::array();
     for (const Group& g : doc.groups()) groups.push_back({{"id", g.id}, {"name", g.name}, {"sync", g.sync}, {"members", g.members}});
     j["groups"] = std::move(groups);
+    json scans = json::array();
+    auto writeRef = [&](const ScanLayerRef& r) {
+        scans.push_back({{"name", r.name},
+                         {"source", relativeImagePath(r.sourcePath, baseDir)},
+                         {"kind", r.mesh ? "mesh" : "cloud"},
+                         {"visible", r.visible},
+                         {"hidden", r.hiddenRanges},
+                         {"deleted", r.deletedRanges}});
+    };
+    for (const ScanLayer& l : doc.scans().all())
+        if (!l.sourcePath.empty()) writeRef(scanLayerRef(l));  // generated layers have no file to name
+    for (const ScanLayerRef& r : doc.scans().pending()) writeRef(r);
+    if (!scans.empty()) j["scans"] = std::move(scans);
     j["next_node_id"] = doc.tree().nextId();
     j["next_group_id"] = doc.nextGroupId();
     j["next_cluster_id"] = doc.nextClusterId();
@@ -278,6 +291,34 @@ std::unique_ptr<Document> documentFromJson(const json& j, const std::string& bas
                     if (!doc->tree().sameTopology(g.members[0], g.members[m])) rd.fail(w, "sync-group members differ in topology");
             maxGroup = std::max(maxGroup, g.id);
             doc->groups().push_back(std::move(g));
+        }
+    }
+    if (j.contains("scans")) {
+        const json& scans = rd.array(j["scans"], "/scans");
+        for (std::size_t i = 0; i < scans.size(); ++i) {
+            const std::string w = "/scans/" + std::to_string(i);
+            ScanLayerRef r;
+            r.name = scans[i].contains("name") ? rd.string(scans[i]["name"], w + "/name") : std::string();
+            r.sourcePath = rd.string(rd.field(scans[i], "source", w), w + "/source");
+            if (fs::path(r.sourcePath).is_relative() && !baseDir.empty()) r.sourcePath = (fs::path(baseDir) / r.sourcePath).lexically_normal().string();
+            const std::string kind = scans[i].contains("kind") ? rd.string(scans[i]["kind"], w + "/kind") : std::string("cloud");
+            if (kind != "cloud" && kind != "mesh") rd.fail(w + "/kind", "expected \"cloud\" or \"mesh\"");
+            r.mesh = kind == "mesh";
+            r.visible = !scans[i].contains("visible") || !scans[i]["visible"].is_boolean() || scans[i]["visible"].get<bool>();
+            for (const char* key : {"hidden", "deleted"}) {
+                if (!scans[i].contains(key)) continue;
+                std::vector<std::uint32_t>& out = std::string(key) == "hidden" ? r.hiddenRanges : r.deletedRanges;
+                const json& a = rd.array(scans[i][key], w + "/" + key);
+                if (a.size() % 2 != 0) rd.fail(w + "/" + key, "expected begin, end pairs");
+                for (const json& v : a) {
+                    const long long x = rd.integer(v, w + "/" + key);
+                    if (x < 0 || x > 0xFFFFFFFFll) rd.fail(w + "/" + key, "point index out of range");
+                    out.push_back(static_cast<std::uint32_t>(x));
+                }
+                for (std::size_t k = 0; k + 1 < out.size(); k += 2)
+                    if (out[k] >= out[k + 1] || (k >= 2 && out[k] < out[k - 1])) rd.fail(w + "/" + key, "ranges must be increasing and non-empty");
+            }
+            doc->scans().pending().push_back(std::move(r));
         }
     }
     if (j.contains("next_node_id")) doc->tree().setNextId(std::max<NodeId>(doc->tree().nextId(), j["next_node_id"].get<NodeId>()));

@@ -57,4 +57,50 @@ const ScanLayer& ScanLayers::get(ScanLayerId id) const {
 
 ScanLayer& ScanLayers::edit(ScanLayerId id) { return const_cast<ScanLayer&>(get(id)); }
 
+namespace {
+
+std::vector<std::uint32_t> rangesWith(const ScanLayer& layer, std::uint8_t bit) {
+    std::vector<std::uint32_t> out;
+    const std::size_t n = layer.pointStates.size();
+    for (std::size_t i = 0; i < n;) {
+        if (!(layer.pointStates[i] & bit)) {
+            ++i;
+            continue;
+        }
+        const std::size_t begin = i;
+        while (i < n && (layer.pointStates[i] & bit)) ++i;
+        out.push_back(static_cast<std::uint32_t>(begin));
+        out.push_back(static_cast<std::uint32_t>(i));
+    }
+    return out;
+}
+
+}  // namespace
+
+ScanLayerRef scanLayerRef(const ScanLayer& layer) {
+    ScanLayerRef r;
+    r.name = layer.name;
+    r.sourcePath = layer.sourcePath;
+    r.mesh = layer.isMesh();
+    r.visible = layer.visible;
+    r.hiddenRanges = rangesWith(layer, kPointHidden);
+    r.deletedRanges = rangesWith(layer, kPointDeleted);
+    return r;
+}
+
+void applyScanLayerRef(ScanLayer& layer, const ScanLayerRef& ref) {
+    layer.visible = ref.visible;
+    if (ref.hiddenRanges.empty() && ref.deletedRanges.empty()) return;
+    layer.ensureStates();
+    const std::size_t n = layer.pointCount();
+    for (const auto& [ranges, bit] : {std::pair{&ref.hiddenRanges, kPointHidden}, std::pair{&ref.deletedRanges, kPointDeleted}})
+        for (std::size_t k = 0; k + 1 < ranges->size(); k += 2) {
+            if ((*ranges)[k + 1] > n)
+                throw InvalidArgumentError(ref.sourcePath + ": the project marks points up to " + std::to_string((*ranges)[k + 1]) +
+                                           " but the file has " + std::to_string(n) + " (it changed since the project was saved)");
+            for (std::uint32_t i = (*ranges)[k]; i < (*ranges)[k + 1]; ++i) layer.pointStates[i] |= bit;
+        }
+    ++layer.stateVersion;
+}
+
 }  // namespace fenestra

@@ -55,6 +55,27 @@ struct ScanLayer {
     std::size_t countWith(std::uint8_t bits) const;
 };
 
+/// A scan layer named by a project file whose geometry is not loaded: the model cannot read
+/// point-cloud files, so loadProject keeps these and io/scan_layer_io.h turns them into layers.
+/// While unresolved they are saved back unchanged, so a tool that never loads geometry (the CLI's
+/// run and export) loses nothing.
+struct ScanLayerRef {
+    std::string name;
+    std::string sourcePath;  // absolute in memory, relative to the project in the file
+    bool mesh = false;
+    bool visible = true;
+    /// Point index ranges [begin, end) with the state bit set, flattened: b0, e0, b1, e1, …
+    std::vector<std::uint32_t> hiddenRanges;
+    std::vector<std::uint32_t> deletedRanges;
+};
+
+/// The reference a project file keeps for a loaded layer: its file, visibility and the index
+/// ranges of hidden and deleted points (the selection is view state and is not kept).
+ScanLayerRef scanLayerRef(const ScanLayer& layer);
+/// Sets `layer`'s point states (and visibility) from a reference. Throws InvalidArgumentError if a
+/// range reaches beyond the layer's points (the file changed since the project was saved).
+void applyScanLayerRef(ScanLayer& layer, const ScanLayerRef& ref);
+
 /// The document's scan layers in display order.
 class ScanLayers {
 public:
@@ -77,8 +98,13 @@ public:
     ScanLayerId allocateId() { return m_nextId++; }
     ScanLayerId nextId() const { return m_nextId; }
 
+    /// Layers of the project file not loaded yet (see ScanLayerRef).
+    std::vector<ScanLayerRef>& pending() { return m_pending; }
+    const std::vector<ScanLayerRef>& pending() const { return m_pending; }
+
 private:
     std::vector<ScanLayer> m_layers;
+    std::vector<ScanLayerRef> m_pending;
     ScanLayerId m_nextId = 1;
 };
 
