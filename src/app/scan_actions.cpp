@@ -118,6 +118,12 @@ void registerScanActions(ActionRegistry& r) {
            [](Session& s, const ActionArgs& a) {
                pushStates(s, targetCloudLayer(s, a), kPointSelected, {kPointDeleted, kPointSelected}, "Delete selected points");
            }});
+    r.add({"scan-export", "Export points", "scan-export PATH [layer=ID]",
+           "Writes the cloud without its deleted points (PLY binary, XYZ …, by extension; world coordinates).", "",
+           OpCategory::None, hasCloud, [](Session& s, const ActionArgs& a) {
+               const ScanLayer& l = s.document().scans().get(targetCloudLayer(s, a));
+               writePointCloud(a.filePath(a.word(0, "output path")), pointsWithoutDeleted(l));
+           }});
     r.add({"scan-show-all", "Show hidden points", "scan-show-all [layer=ID]", "Shows every hidden (not deleted) point.", "",
            OpCategory::None, hasCloud, [](Session& s, const ActionArgs& a) {
                pushStates(s, targetCloudLayer(s, a), kPointHidden, {0, kPointHidden}, "Show hidden points");

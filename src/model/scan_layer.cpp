@@ -103,4 +103,21 @@ void applyScanLayerRef(ScanLayer& layer, const ScanLayerRef& ref) {
     ++layer.stateVersion;
 }
 
+PointCloud pointsWithoutDeleted(const ScanLayer& layer) {
+    if (!layer.cloud) throw InvalidStateError("scan layer '" + layer.name + "' is a mesh, not a point cloud");
+    const PointCloud& c = *layer.cloud;
+    PointCloud out;
+    out.origin = c.origin;
+    for (const ScalarField& f : c.scalars) out.scalars.push_back({f.name, {}});
+    for (std::size_t i = 0; i < c.size(); ++i) {
+        if (layer.state(i) & kPointDeleted) continue;
+        out.positions.push_back(c.positions[i]);
+        if (c.hasNormals()) out.normals.push_back(c.normals[i]);
+        if (c.hasColors()) out.colors.push_back(c.colors[i]);
+        if (c.hasIntensity()) out.intensity.push_back(c.intensity[i]);
+        for (std::size_t f = 0; f < c.scalars.size(); ++f) out.scalars[f].values.push_back(c.scalars[f].values[i]);
+    }
+    return out;
+}
+
 }  // namespace fenestra

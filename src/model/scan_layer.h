@@ -69,6 +69,10 @@ struct ScanLayerRef {
     std::vector<std::uint32_t> deletedRanges;
 };
 
+/// The layer's cloud without its deleted points (hidden ones are kept: hiding is a view choice),
+/// every attribute carried along. Throws InvalidStateError for a mesh layer.
+PointCloud pointsWithoutDeleted(const ScanLayer& layer);
+
 /// The reference a project file keeps for a loaded layer: its file, visibility and the index
 /// ranges of hidden and deleted points (the selection is view state and is not kept).
 ScanLayerRef scanLayerRef(const ScanLayer& layer);

@@ -101,3 +101,24 @@ TEST(ScanLayerIo, AScanThatShrankIsRefusedWithAMessage) {
     EXPECT_NE(problems[0].find("changed since the project was saved"), std::string::npos) << problems[0];
     EXPECT_TRUE(loaded->scans().empty());
 }
+
+TEST(ScanLayerIo, ExportLeavesOutDeletedPointsAndKeepsHiddenOnes) {
+    TempDir d;
+    ScanLayer layer;
+    layer.id = 1;
+    PointCloud c = line(10);
+    c.intensity.assign(10, 0.5f);
+    c.scalars.push_back({"class", std::vector<float>(10, 2.0f)});
+    layer.cloud = std::make_shared<const PointCloud>(c);
+    layer.ensureStates();
+    layer.pointStates[2] = kPointDeleted;
+    layer.pointStates[3] = kPointHidden;
+    const PointCloud kept = pointsWithoutDeleted(layer);
+    ASSERT_EQ(kept.size(), 9u);
+    EXPECT_EQ(kept.positions[2].x, 3.0f);  // point 2 is gone, the hidden point 3 stays
+    EXPECT_EQ(kept.intensity.size(), 9u);
+    ASSERT_EQ(kept.scalars.size(), 1u);
+    EXPECT_EQ(kept.scalars[0].values.size(), 9u);
+    writePointCloud(d.file("kept.ply"), kept);
+    EXPECT_EQ(readPointCloud(d.file("kept.ply")).size(), 9u);
+}
