@@ -41,9 +41,18 @@ int main(int argc, char** argv) {
         fenestra::StudioOptions o;
         o.enableAutosave = o.offerRecovery = false;
         fenestra::Studio studio(o);
+        // A '|' inside a cell (syntax alternatives like dir=h|v) would end the cell in Markdown.
+        auto cell = [](const std::string& text) {
+            std::string out;
+            for (char c : text) {
+                if (c == '|') out += '\\';
+                out += c;
+            }
+            return out;
+        };
         std::printf("| Action | Shortcut | Syntax | What it does |\n|---|---|---|---|\n");
         for (const fenestra::Action& a : studio.actions().all())
-            std::printf("| %s | %s | `%s` | %s |\n", a.label.c_str(), a.shortcut.c_str(), a.syntax.c_str(), a.help.c_str());
+            std::printf("| %s | %s | `%s` | %s |\n", cell(a.label).c_str(), cell(a.shortcut).c_str(), cell(a.syntax).c_str(), cell(a.help).c_str());
         return 0;
     }
     const bool batch = !screenshot.empty();
