@@ -4,6 +4,7 @@
 #include "app/studio.h"
 
 #include "algo/facade_generator.h"
+#include "common/small_facade.h"
 #include "model/atomic_file.h"
 #include "model/project_file.h"
 
@@ -38,17 +39,7 @@ fs::path workDir() {
 // A façade with 3 floors × 4 windows at known rows, 480×360.
 const GeneratedFacade& facade() {
     static GeneratedFacade g = [] {
-        FacadeParams p;
-        p.width = 480;
-        p.height = 360;
-        p.floors = 3;
-        p.columns = 4;
-        p.marginTop = 30;
-        p.marginBottom = 40;
-        p.marginLeft = 30;
-        p.marginRight = 30;
-        p.windowWidth = 60;
-        p.windowHeight = 70;
+        FacadeParams p = fenestra::test::smallFacadeParams();
         p.noiseSigma = 3.0;
         GeneratedFacade f = generateFacade(p);
         saveImage((workDir() / "facade.png").string(), f.image);

@@ -23,18 +23,24 @@ PointCloud line(std::size_t n) {
     return c;
 }
 
+// A layer read from `path` with every point in the default state, already added to `doc`'s ids.
+ScanLayer layerFromFile(Document& doc, const std::string& path) {
+    ScanLayer layer;
+    layer.id = doc.scans().allocateId();
+    layer.name = "scan.ply";
+    layer.sourcePath = path;
+    layer.cloud = std::make_shared<const PointCloud>(readPointCloud(path));
+    layer.ensureStates();
+    return layer;
+}
+
 }  // namespace
 
 TEST(ScanLayerIo, PointEditsSurviveSaveAndLoad) {
     TempDir d;
     writePointCloud(d.file("scan.ply"), line(100));
     Document doc;
-    ScanLayer layer;
-    layer.id = doc.scans().allocateId();
-    layer.name = "scan.ply";
-    layer.sourcePath = d.file("scan.ply");
-    layer.cloud = std::make_shared<const PointCloud>(readPointCloud(layer.sourcePath));
-    layer.ensureStates();
+    ScanLayer layer = layerFromFile(doc, d.file("scan.ply"));
     for (int i = 10; i < 20; ++i) layer.pointStates[i] = kPointDeleted;
     for (int i = 15; i < 30; ++i) layer.pointStates[i] |= kPointHidden;
     layer.pointStates[50] = kPointSelected;  // view state: not kept
@@ -62,11 +68,7 @@ TEST(ScanLayerIo, AMissingScanIsReportedAndSavedBackUnchanged) {
     TempDir d;
     writePointCloud(d.file("scan.ply"), line(10));
     Document doc;
-    ScanLayer layer;
-    layer.id = doc.scans().allocateId();
-    layer.sourcePath = d.file("scan.ply");
-    layer.cloud = std::make_shared<const PointCloud>(readPointCloud(layer.sourcePath));
-    layer.ensureStates();
+    ScanLayer layer = layerFromFile(doc, d.file("scan.ply"));
     layer.pointStates[3] = kPointDeleted;
     doc.scans().add(layer);
     saveProject(doc, d.file("p.fenestra"));
@@ -86,11 +88,7 @@ TEST(ScanLayerIo, AScanThatShrankIsRefusedWithAMessage) {
     TempDir d;
     writePointCloud(d.file("scan.ply"), line(50));
     Document doc;
-    ScanLayer layer;
-    layer.id = doc.scans().allocateId();
-    layer.sourcePath = d.file("scan.ply");
-    layer.cloud = std::make_shared<const PointCloud>(readPointCloud(layer.sourcePath));
-    layer.ensureStates();
+    ScanLayer layer = layerFromFile(doc, d.file("scan.ply"));
     layer.pointStates[40] = kPointDeleted;
     doc.scans().add(layer);
     saveProject(doc, d.file("p.fenestra"));

@@ -7,6 +7,7 @@
 
 #include "algo/algo_actions.h"
 #include "algo/facade_generator.h"
+#include "common/small_facade.h"
 #include "model/error.h"
 
 #include <gtest/gtest.h>
@@ -29,17 +30,7 @@ GlContext& context() {
 std::string facadeImage() {
     static std::string path;
     if (path.empty()) {
-        FacadeParams p;
-        p.width = 480;
-        p.height = 360;
-        p.floors = 3;
-        p.columns = 4;
-        p.marginTop = 30;
-        p.marginBottom = 40;
-        p.marginLeft = 30;
-        p.marginRight = 30;
-        p.windowWidth = 60;
-        p.windowHeight = 70;
+        FacadeParams p = fenestra::test::smallFacadeParams();
         const GeneratedFacade g = generateFacade(p);
         path = (std::filesystem::temp_directory_path() / "fenestra_render_test_facade.png").string();
         saveImage(path, g.image);
