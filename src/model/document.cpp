@@ -2,6 +2,7 @@
 
 #include "model/error.h"
 
+#include <algorithm>
 #include <charconv>
 #include <string>
 
@@ -49,6 +50,15 @@ std::vector<GroupId> Document::syncGroupsAbove(NodeId node) const {
                 break;
             }
     }
+    return out;
+}
+
+std::vector<NodeId> Document::shapesUsingTemplate(const std::string& name) const {
+    std::vector<NodeId> out;
+    m_tree.forEach([&](const Shape& s) {
+        if (s.attributes.templateAssignment && s.attributes.templateAssignment->name == name) out.push_back(s.id);
+    });
+    std::sort(out.begin(), out.end());
     return out;
 }
 

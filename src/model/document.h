@@ -7,6 +7,7 @@
 #include "model/operation_log.h"
 #include "model/scan_layer.h"
 #include "model/shape_tree.h"
+#include "model/template_library.h"
 
 #include <cstdint>
 #include <string>
@@ -52,6 +53,12 @@ public:
     ScanLayers& scans() { return m_scans; }
     const ScanLayers& scans() const { return m_scans; }
 
+    /// Coded planar meshes shapes refer to by name (template_library.h); changed only by commands.
+    TemplateLibrary& templates() { return m_templates; }
+    const TemplateLibrary& templates() const { return m_templates; }
+    /// Shapes (all façades) whose Attributes::templateAssignment names `name`, in id order.
+    std::vector<NodeId> shapesUsingTemplate(const std::string& name) const;
+
     OperationLog& log() { return m_log; }
     const OperationLog& log() const { return m_log; }
 
@@ -70,6 +77,7 @@ private:
     std::vector<Group> m_groups;
     OperationLog m_log;
     ScanLayers m_scans;
+    TemplateLibrary m_templates;
     GroupId m_nextGroupId = 1;
     int m_nextClusterId = 0;
     std::uint64_t m_revision = 0;

@@ -24,7 +24,25 @@ json attributesToJson(const Attributes& a) {
     if (a.color) j["color"] = {a.color->r, a.color->g, a.color->b, a.color->a};
     if (a.semantic != SemanticClass::Unset) j["class"] = toString(a.semantic);
     if (!a.extra.empty()) j["extra"] = a.extra;
+    if (a.templateAssignment) {
+        const TemplateAssignment& t = *a.templateAssignment;
+        j["template"] = {{"name", t.name}, {"offset", {t.offset.x, t.offset.y}}, {"weight", t.weight}};
+        if (t.score) j["template"]["score"] = *t.score;
+    }
     return j;
+}
+
+// The template library, embedded so a project is self-contained (format version 2).
+json templatesToJson(const TemplateLibrary& lib) {
+    json out = json::array();
+    for (const TemplateEntry& e : lib.all()) {
+        json verts = json::array();
+        for (const Vec2& v : e.mesh.vertices) verts.push_back({v.x, v.y});
+        json faces = json::array();
+        for (const CodedFace& f : e.mesh.faces) faces.push_back({{"vertices", f.vertices}, {"codes", formatFaceCodes(f.codes)}});
+        out.push_back({{"name", e.name()}, {"weight", e.weight}, {"vertices", std::move(verts)}, {"faces", std::move(faces)}});
+    }
+    return out;
 }
 
 json shapeToJson(const ShapeTree& tree, NodeId id) {
@@ -121,7 +139,52 @@ public:
             if (!j["extra"].is_object()) fail(where + "/extra", "expected an object of strings");
             for (auto& [k, v] : j["extra"].items()) a.extra[k] = string(v, where + "/extra/" + k);
         }
+        if (j.contains("template")) {
+            const std::string tw = where + "/template";
+            const json& t = j["template"];
+            TemplateAssignment ta;
+            ta.name = string(field(t, "name", tw), tw + "/name");
+            if (t.contains("offset")) {
+                const json& o = array(t["offset"], tw + "/offset", 2);
+                ta.offset = {number(o[0], tw + "/offset"), number(o[1], tw + "/offset")};
+            }
+            if (t.contains("weight")) ta.weight = number(t["weight"], tw + "/weight");
+            if (!(ta.weight > 0.0)) fail(tw + "/weight", "must be positive");
+            if (t.contains("score")) ta.score = number(t["score"], tw + "/score");
+            a.templateAssignment = std::move(ta);
+        }
         return a;
+    }
+
+    // Templates are checked as the library checks them; a face-code error names the JSON location
+    // and the column inside the code string.
+    void templates(const json& j, TemplateLibrary& lib) const {
+        const json& arr = array(j, "/templates");
+        for (std::size_t i = 0; i < arr.size(); ++i) {
+            const std::string w = "/templates/" + std::to_string(i);
+            TemplateEntry e;
+            e.mesh.name = string(field(arr[i], "name", w), w + "/name");
+            if (arr[i].contains("weight")) e.weight = number(arr[i]["weight"], w + "/weight");
+            for (const json& v : array(field(arr[i], "vertices", w), w + "/vertices", 3)) {
+                const json& xy = array(v, w + "/vertices", 2);
+                e.mesh.vertices.push_back({number(xy[0], w + "/vertices"), number(xy[1], w + "/vertices")});
+            }
+            const json& faces = array(field(arr[i], "faces", w), w + "/faces", 1);
+            for (std::size_t k = 0; k < faces.size(); ++k) {
+                const std::string fw = w + "/faces/" + std::to_string(k);
+                CodedFace f;
+                for (const json& v : array(field(faces[k], "vertices", fw), fw + "/vertices", 3))
+                    f.vertices.push_back(static_cast<int>(integer(v, fw + "/vertices")));
+                // parseFaceCodes' ParseError then reads "PATH /templates/0/faces/1/codes: line 1, column 7: …".
+                if (faces[k].contains("codes")) f.codes = parseFaceCodes(string(faces[k]["codes"], fw + "/codes"), m_path + " " + fw + "/codes");
+                e.mesh.faces.push_back(std::move(f));
+            }
+            try {
+                lib.insert(std::move(e), lib.size());
+            } catch (const InvalidArgumentError& err) {
+                fail(w, err.what());
+            }
+        }
     }
 
     void shape(const json& j, NodeId parent, const std::string& where, ShapeTree& tree, std::unordered_set<NodeId>& ids) const {
@@ -205,6 +268,7 @@ json documentToJson(const Document& doc, const std::string& baseDir) {
     json groups = json::array();
     for (const Group& g : doc.groups()) groups.push_back({{"id", g.id}, {"name", g.name}, {"sync", g.sync}, {"members", g.members}});
     j["groups"] = std::move(groups);
+    if (!doc.templates().empty()) j["templates"] = templatesToJson(doc.templates());
     json scans = json::array();
     auto writeRef = [&](const ScanLayerRef& r) {
         scans.push_back({{"name", r.name},
@@ -213,6 +277,12 @@ json documentToJson(const Document& doc, const std::string& baseDir) {
                          {"visible", r.visible},
                          {"hidden", r.hiddenRanges},
                          {"deleted", r.deletedRanges}});
+        if (r.transform != glm::dmat4(1.0)) {
+            // Row-major 4 × 4 (rows as read on paper), written only when the layer was registered.
+            json rows = json::array();
+            for (int row = 0; row < 4; ++row) rows.push_back({r.transform[0][row], r.transform[1][row], r.transform[2][row], r.transform[3][row]});
+            scans.back()["transform"] = std::move(rows);
+        }
     };
     for (const ScanLayer& l : doc.scans().all())
         if (!l.sourcePath.empty()) writeRef(scanLayerRef(l));  // generated layers have no file to name
@@ -238,6 +308,7 @@ std::unique_ptr<Document> documentFromJson(const json& j, const std::string& bas
     if (version < 1) rd.fail("/version", "unknown project format version " + std::to_string(version));
 
     auto doc = std::make_unique<Document>();
+    if (j.contains("templates")) rd.templates(j["templates"], doc->templates());
     std::unordered_set<NodeId> ids;
     const json& facades = rd.array(rd.field(j, "facades", "/"), "/facades");
     for (std::size_t i = 0; i < facades.size(); ++i) {
@@ -305,6 +376,18 @@ std::unique_ptr<Document> documentFromJson(const json& j, const std::string& bas
             if (kind != "cloud" && kind != "mesh") rd.fail(w + "/kind", "expected \"cloud\" or \"mesh\"");
             r.mesh = kind == "mesh";
             r.visible = !scans[i].contains("visible") || !scans[i]["visible"].is_boolean() || scans[i]["visible"].get<bool>();
+            if (scans[i].contains("transform")) {  // absent in files before scan registration: identity
+                const json& rows = rd.array(scans[i]["transform"], w + "/transform", 4);
+                if (rows.size() != 4) rd.fail(w + "/transform", "expected 4 rows of 4 numbers");
+                for (int row = 0; row < 4; ++row) {
+                    const std::string wr = w + "/transform/" + std::to_string(row);
+                    const json& v = rd.array(rows[static_cast<std::size_t>(row)], wr, 4);
+                    if (v.size() != 4) rd.fail(wr, "expected 4 numbers");
+                    for (int col = 0; col < 4; ++col) r.transform[col][row] = rd.number(v[static_cast<std::size_t>(col)], wr);
+                }
+                if (r.transform[0][3] != 0.0 || r.transform[1][3] != 0.0 || r.transform[2][3] != 0.0 || r.transform[3][3] != 1.0)
+                    rd.fail(w + "/transform/3", "the last row must be 0 0 0 1");
+            }
             for (const char* key : {"hidden", "deleted"}) {
                 if (!scans[i].contains(key)) continue;
                 std::vector<std::uint32_t>& out = std::string(key) == "hidden" ? r.hiddenRanges : r.deletedRanges;
@@ -321,6 +404,10 @@ std::unique_ptr<Document> documentFromJson(const json& j, const std::string& bas
             doc->scans().pending().push_back(std::move(r));
         }
     }
+    doc->tree().forEach([&](const Shape& s) {
+        if (s.attributes.templateAssignment && !doc->templates().find(s.attributes.templateAssignment->name))
+            rd.fail("shape " + std::to_string(s.id) + "/attributes/template", "names '" + s.attributes.templateAssignment->name + "', which is not in \"templates\"");
+    });
     if (j.contains("next_node_id")) doc->tree().setNextId(std::max<NodeId>(doc->tree().nextId(), j["next_node_id"].get<NodeId>()));
     doc->setNextGroupId(std::max<GroupId>(maxGroup + 1, j.value("next_group_id", GroupId{1})));
     int maxCluster = -1;

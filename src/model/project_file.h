@@ -16,7 +16,10 @@
 
 namespace fenestra {
 
-constexpr int kProjectFormatVersion = 1;
+/// 1: façades, shape trees, groups, scan layers. 2: + the template library ("templates") and the
+/// template assignments of shapes. Version 1 files load unchanged; a build that only reads 1
+/// refuses a version 2 file instead of silently dropping its templates on the next save.
+constexpr int kProjectFormatVersion = 2;
 
 /// Throws IoError if the file cannot be written.
 void saveProject(const Document& doc, const std::string& path);

@@ -28,6 +28,23 @@ SemanticClass semanticClassFromString(const std::string& name);
 /// Index used in label maps (0 = unset/background); stable across versions.
 inline int labelIndex(SemanticClass c) { return static_cast<int>(c); }
 
+/// A coded planar mesh of the document's template library (template_library.h) placed on a shape
+/// (Peethambaran & Wang 2017, Section 4.3.2: the template assigned to a cell of the façade grid).
+/// NOT inherited: it places one element relative to the shape that carries it.
+struct TemplateAssignment {
+    std::string name;  // a TemplateLibrary entry
+    /// Where the template's origin (template (0, 0), the lower-left corner of its drawing) lies,
+    /// in façade units (pixels, x right, y DOWN) from the shape's top-left corner. So a template
+    /// w × h metres filling a tile exactly has offset (0, tile height in pixels).
+    Vec2 offset{0.0, 0.0};
+    /// Depth scale of this placement (the live "weight" slider): every code's depth is multiplied
+    /// by weight × the library entry's weight; offsets are not. Finite and > 0.
+    double weight = 1.0;
+    /// Fscore of the fitting that placed it (Eq. 5); absent for a manual assignment.
+    std::optional<double> score;
+    friend bool operator==(const TemplateAssignment&, const TemplateAssignment&) = default;
+};
+
 /// Attributes of a shape. Unset optional fields inherit from the nearest ancestor that sets them
 /// (see ShapeTree::effective*), so a depth given to a floor applies to all its windows.
 struct Attributes {
@@ -38,6 +55,7 @@ struct Attributes {
     std::optional<Color> color;
     SemanticClass semantic = SemanticClass::Unset;
     std::map<std::string, std::string> extra;  // free key/values
+    std::optional<TemplateAssignment> templateAssignment;  // not inherited (see above)
     friend bool operator==(const Attributes&, const Attributes&) = default;
 };
 
