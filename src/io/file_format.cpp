@@ -34,6 +34,8 @@ FileKind detectFileKind(const std::string& path) {
     return FileKind::Unknown;
 }
 
+bool isCodedMeshFile(const std::string& path) { return lowerExtension(path) == "offc"; }
+
 namespace io_detail {
 
 MappedFile::MappedFile(const std::string& path) {

@@ -1,0 +1,154 @@
+// .offc templates (Peethambaran & Wang 2017, Fig. 13): reading, writing, errors with line and
+// column, and damaged files that must give a fenestra::Error, never a crash.
+
+#include "io/file_format.h"
+#include "io/offc_io.h"
+#include "io_test_util.h"
+#include "model/error.h"
+
+#include <random>
+
+using namespace fenestra;
+using namespace fenestra::test;
+
+namespace {
+
+// The paper's Fig. 13 layout: a window with a frame face around a recessed pane.
+const char* kFramed =
+    "OFFC\n"
+    "# a framed window, metres\n"
+    "8 2 8\n"
+    "0 0 0\n2 0 0\n2 3 0\n0 3 0\n"
+    "0.5 0.5 0\n1.5 0.5 0\n1.5 2.5 0\n0.5 2.5 0\n"
+    "4 0 1 2 3 {+(0.1/0)#}\n"
+    "4 4 5 6 7 \"{-(0.3/0.05)$} {-(0.1/0)u}\"\n";
+
+std::string parseMessage(const std::string& text) {
+    try {
+        parseCodedMesh(text, "w.offc", "w");
+    } catch (const ParseError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+}  // namespace
+
+TEST(Offc, ReadsThePapersLayout) {
+    const CodedPlanarMesh m = parseCodedMesh(kFramed, "w.offc", "framed");
+    EXPECT_EQ(m.name, "framed");
+    ASSERT_EQ(m.vertices.size(), 8u);
+    ASSERT_EQ(m.faces.size(), 2u);
+    EXPECT_EQ(m.faces[1].vertices, (std::vector<int>{4, 5, 6, 7}));
+    ASSERT_EQ(m.faces[0].codes.size(), 1u);  // the bare '#' is a direction, not a comment
+    EXPECT_EQ(m.faces[0].codes[0].direction, SculptDirection::OutOf);
+    ASSERT_EQ(m.faces[1].codes.size(), 2u);
+    EXPECT_EQ(m.faces[1].codes[0], (FaceCode{SculptOp::Difference, 0.3, 0.05, SculptDirection::Into}));
+    EXPECT_EQ(m.holeBounds(), (CodedPlanarMesh::Bounds{0.5, 0.5, 1.5, 2.5}));
+}
+
+TEST(Offc, AcceptsVariants) {
+    // Counts on the OFFC line, 2-D vertices, an empty and a quoted-empty code, CRLF, comments and
+    // blank lines anywhere.
+    const std::string text = "OFFC 5 2 0\r\n\n  # comment\n0 0\n1 0\n1 1\n0 1\n+2 0.5 -0\n"
+                             "# between faces\n3 0 1 2\n3 0 2 3 \"\"\r\n\n# trailing comment\n";
+    const CodedPlanarMesh m = parseCodedMesh(text, "v.offc", "v");
+    ASSERT_EQ(m.faces.size(), 2u);
+    EXPECT_TRUE(m.faces[0].codes.empty());
+    EXPECT_TRUE(m.faces[1].codes.empty());
+    EXPECT_EQ(m.vertices[4], (Vec2{2, 0.5}));
+}
+
+TEST(Offc, WriteReadRoundTrip) {
+    TempDir dir;
+    CodedPlanarMesh m = parseCodedMesh(kFramed, "w.offc", "T9");
+    m.vertices[1].x = 1.0 / 3.0;  // shortest round-trip numbers keep every bit
+    m.vertices[2].x = 1.0 / 3.0;
+    const std::string path = dir.file("T9.offc");
+    writeCodedMesh(path, m);
+    const CodedPlanarMesh back = readCodedMesh(path);
+    EXPECT_EQ(back, m);
+    EXPECT_EQ(formatCodedMesh(back), formatCodedMesh(m));
+    EXPECT_NE(readBytes(path).find("8 2 8\n"), std::string::npos);  // E = distinct edges (4 + 4)
+    EXPECT_TRUE(isCodedMeshFile(path));
+    EXPECT_TRUE(isCodedMeshFile("/a/B.OFFC"));
+    EXPECT_FALSE(isCodedMeshFile("/a/b.off"));
+    EXPECT_EQ(detectFileKind(path), FileKind::Unknown);
+
+    CodedPlanarMesh bad = m;
+    bad.faces[0].vertices = {0, 1};
+    EXPECT_THROW(writeCodedMesh(dir.file("bad.offc"), bad), InvalidArgumentError);
+    EXPECT_FALSE(std::filesystem::exists(dir.file("bad.offc")));
+    EXPECT_THROW(readCodedMesh(dir.file("missing.offc")), IoError);
+}
+
+TEST(Offc, ErrorsNameFileLineAndColumn) {
+    struct Case {
+        std::string text;
+        const char* where;
+        const char* what;
+    };
+    const std::string v4 = "0 0 0\n1 0 0\n1 1 0\n0 1 0\n";
+    const Case cases[] = {
+        {"", "", "empty file"},
+        {"OFF\n4 1 0\n", "line 1, column 1", "must start with OFFC"},
+        {"OFFC\n", "line 2", "file ends before the counts"},
+        {"OFFC\n4 1\n", "line 2", "three counts"},
+        {"OFFC\n4 x 0\n", "line 2, column 3", "the face count"},
+        {"OFFC\n4 0 0\n", "line 2, column 3", "at least one face"},
+        {"OFFC\n99999999999 1 0\n", "line 2, column 1", "implausibly large"},
+        {"OFFC\n4 1 0\n0 0 0\n1 0 0\n", "line 5", "after 2 of 4 vertices"},
+        {"OFFC\n4 1 0\n0 0 0\n1 0 2\n", "line 4, column 5", "z != 0"},
+        {"OFFC\n4 1 0\n0 0 0\n1 nan 0\n", "line 4, column 3", "finite number"},
+        {"OFFC\n4 1 0\n0 0 0 0\n", "line 3, column 1", "found 4 values"},
+        {"OFFC\n4 1 0\n" + v4, "line 7", "after 0 of 1 faces"},
+        {"OFFC\n4 1 0\n" + v4 + "4 0 1 2\n", "line 7, column 8", "ends after 3 of 4 vertex indices"},
+        {"OFFC\n4 1 0\n" + v4 + "4 0 1 2 7\n", "line 7, column 9", "refers to vertex 7"},
+        {"OFFC\n4 1 0\n" + v4 + "2 0 1\n", "line 7, column 1", "needs at least 3"},
+        {"OFFC\n4 1 0\n" + v4 + "4 3 2 1 0\n", "line 7", "face 0 is clockwise"},
+        {"OFFC\n4 1 0\n" + v4 + "4 0 1 1 2\n", "line 7", "twice"},
+        {"OFFC\n4 1 0\n" + v4 + "4 0 1 2 3\n3 0 1 2\n", "line 8, column 1", "after the last of 1 faces"},
+        // A face-code error points at the character inside the line.
+        {"OFFC\n4 1 0\n" + v4 + "4 0 1 2 3 {-(0.5/0)x}\n", "line 7, column 20", "expected a direction"},
+        {"OFFC\n4 1 0\n" + v4 + "4 0 1 2 3 \"{-(0.5/0)$}{+(0/0)u}\"\n", "line 7, column 26", "depth must be > 0"},
+        {"OFFC\n4 1 0\n" + v4 + "4 0 1 2 3 \"{-(0.5/0)$}\n", "line 7, column 11", "unterminated"},
+        {"OFFC\n4 1 0\n" + v4 + "4 0 1 2 3 \"{-(0.5/0)$}\" x\n", "line 7, column 25", "after the quoted"},
+        {"OFFC\n4 1 0\n" + v4 + "4 0 1 2 3 {+(1/0)l}\n", "line 7, column 11", "along the face normal"},
+    };
+    for (const Case& c : cases) {
+        const std::string msg = parseMessage(c.text);
+        const std::string prefix = std::string("w.offc: ") + c.where;
+        EXPECT_EQ(msg.rfind(prefix, 0), 0u) << c.text << "-> " << msg;
+        EXPECT_NE(msg.find(c.what), std::string::npos) << c.text << "-> " << msg;
+    }
+}
+
+TEST(Offc, DamagedFilesOnlyThrowFenestraErrors) {
+    TempDir dir;
+    const std::string path = dir.file("d.offc");
+    const std::string valid = kFramed;
+    auto tryRead = [&](const std::string& bytes) {
+        writeBytes(path, bytes);
+        try {
+            readCodedMesh(path);
+            return true;
+        } catch (const fenestra::Error& e) {
+            EXPECT_EQ(std::string(e.what()).rfind(path, 0), 0u) << e.what();
+            return false;
+        }
+    };
+    ASSERT_TRUE(tryRead(valid));
+    std::size_t failures = 0, cuts = 0;
+    for (std::size_t cut = 0; cut < valid.size(); ++cut, ++cuts) failures += !tryRead(valid.substr(0, cut));
+    // Every cut loses data the counts promise, except three that leave a valid file: without the
+    // final newline, and just after the last face's indices ("4 4 5 6 7" and "4 4 5 6 7 "), where
+    // the face legitimately has no codes.
+    EXPECT_EQ(failures, cuts - 3) << "truncation went unnoticed";
+    std::mt19937 rng(99);
+    for (int round = 0; round < 400; ++round) {
+        std::string s = valid;
+        const int flips = 1 + static_cast<int>(rng() % 6);
+        for (int k = 0; k < flips; ++k) s[rng() % s.size()] = static_cast<char>(rng() & 0xFF);
+        tryRead(s);
+    }
+}
