@@ -277,6 +277,12 @@ json documentToJson(const Document& doc, const std::string& baseDir) {
                          {"visible", r.visible},
                          {"hidden", r.hiddenRanges},
                          {"deleted", r.deletedRanges}});
+        if (r.transform != glm::dmat4(1.0)) {
+            // Row-major 4 × 4 (rows as read on paper), written only when the layer was registered.
+            json rows = json::array();
+            for (int row = 0; row < 4; ++row) rows.push_back({r.transform[0][row], r.transform[1][row], r.transform[2][row], r.transform[3][row]});
+            scans.back()["transform"] = std::move(rows);
+        }
     };
     for (const ScanLayer& l : doc.scans().all())
         if (!l.sourcePath.empty()) writeRef(scanLayerRef(l));  // generated layers have no file to name
@@ -370,6 +376,18 @@ std::unique_ptr<Document> documentFromJson(const json& j, const std::string& bas
             if (kind != "cloud" && kind != "mesh") rd.fail(w + "/kind", "expected \"cloud\" or \"mesh\"");
             r.mesh = kind == "mesh";
             r.visible = !scans[i].contains("visible") || !scans[i]["visible"].is_boolean() || scans[i]["visible"].get<bool>();
+            if (scans[i].contains("transform")) {  // absent in files before scan registration: identity
+                const json& rows = rd.array(scans[i]["transform"], w + "/transform", 4);
+                if (rows.size() != 4) rd.fail(w + "/transform", "expected 4 rows of 4 numbers");
+                for (int row = 0; row < 4; ++row) {
+                    const std::string wr = w + "/transform/" + std::to_string(row);
+                    const json& v = rd.array(rows[static_cast<std::size_t>(row)], wr, 4);
+                    if (v.size() != 4) rd.fail(wr, "expected 4 numbers");
+                    for (int col = 0; col < 4; ++col) r.transform[col][row] = rd.number(v[static_cast<std::size_t>(col)], wr);
+                }
+                if (r.transform[0][3] != 0.0 || r.transform[1][3] != 0.0 || r.transform[2][3] != 0.0 || r.transform[3][3] != 1.0)
+                    rd.fail(w + "/transform/3", "the last row must be 0 0 0 1");
+            }
             for (const char* key : {"hidden", "deleted"}) {
                 if (!scans[i].contains(key)) continue;
                 std::vector<std::uint32_t>& out = std::string(key) == "hidden" ? r.hiddenRanges : r.deletedRanges;

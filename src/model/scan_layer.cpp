@@ -17,6 +17,43 @@ glm::dvec3 ScanLayer::origin() const {
     return glm::dvec3(0.0);
 }
 
+glm::dvec3 ScanLayer::transformedWorld(std::size_t i) const {
+    const glm::dvec3 w = cloud->world(i);
+    return hasTransform() ? glm::dvec3(transform * glm::dvec4(w, 1.0)) : w;
+}
+
+glm::dmat4 transformAbout(const glm::dmat4& t, const glm::dvec3& origin) {
+    glm::dmat4 to(1.0), from(1.0);
+    to[3] = glm::dvec4(origin, 1.0);
+    from[3] = glm::dvec4(-origin, 1.0);
+    return from * t * to;
+}
+
+PointCloud transformedPoints(const ScanLayer& layer, bool visibleOnly) {
+    if (!layer.cloud) throw InvalidStateError("scan layer '" + layer.name + "' is a mesh, not a point cloud");
+    const PointCloud& c = *layer.cloud;
+    // Relative to the cloud's own origin, so float positions keep their precision after the move.
+    const glm::dmat4 m = transformAbout(layer.transform, c.origin);
+    const bool move = layer.hasTransform();
+    PointCloud out;
+    out.origin = c.origin;
+    out.positions.reserve(c.size());
+    for (std::size_t i = 0; i < c.size(); ++i) {
+        if (visibleOnly && !layer.pointVisible(i)) continue;
+        out.positions.push_back(move ? glm::vec3(m * glm::dvec4(glm::dvec3(c.positions[i]), 1.0)) : c.positions[i]);
+    }
+    return out;
+}
+
+Mesh transformedMesh(const ScanLayer& layer) {
+    if (!layer.mesh) throw InvalidStateError("scan layer '" + layer.name + "' is a point cloud, not a mesh");
+    Mesh out = *layer.mesh;
+    if (!layer.hasTransform()) return out;
+    const glm::dmat4 m = transformAbout(layer.transform, out.origin);
+    for (auto& v : out.vertices) v = glm::dvec3(m * glm::dvec4(v, 1.0));
+    return out;
+}
+
 std::size_t ScanLayer::countWith(std::uint8_t bits) const {
     return static_cast<std::size_t>(
         std::count_if(pointStates.begin(), pointStates.end(), [bits](std::uint8_t s) { return (s & bits) != 0; }));
@@ -85,11 +122,16 @@ ScanLayerRef scanLayerRef(const ScanLayer& layer) {
     r.visible = layer.visible;
     r.hiddenRanges = rangesWith(layer, kPointHidden);
     r.deletedRanges = rangesWith(layer, kPointDeleted);
+    r.transform = layer.transform;
     return r;
 }
 
 void applyScanLayerRef(ScanLayer& layer, const ScanLayerRef& ref) {
     layer.visible = ref.visible;
+    if (layer.transform != ref.transform) {
+        layer.transform = ref.transform;
+        ++layer.transformVersion;
+    }
     if (ref.hiddenRanges.empty() && ref.deletedRanges.empty()) return;
     layer.ensureStates();
     const std::size_t n = layer.pointCount();

@@ -11,6 +11,8 @@
 #include "model/mesh.h"
 #include "model/point_cloud.h"
 
+#include <glm/glm.hpp>
+
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -41,6 +43,12 @@ struct ScanLayer {
     /// Incremented whenever pointStates change; the renderer re-uploads the state buffer when it
     /// differs from what it drew last (geometry is uploaded once per layer id).
     std::uint64_t stateVersion = 0;
+    /// Rigid registration of the layer onto the model (scan-icp, scan-nudge; issue 5): maps the
+    /// file's world coordinates to the document's, world' = transform · (origin + position), metres.
+    /// Identity = as read. Changed only through SetScanTransform (commands/scan_transform.h), which
+    /// increments transformVersion; the geometry itself never moves, so undo copies 128 bytes.
+    glm::dmat4 transform{1.0};
+    std::uint64_t transformVersion = 0;
 
     bool isCloud() const { return cloud != nullptr; }
     bool isMesh() const { return mesh != nullptr; }
@@ -53,7 +61,22 @@ struct ScanLayer {
     /// The layer's global shift (cloud or mesh origin).
     glm::dvec3 origin() const;
     std::size_t countWith(std::uint8_t bits) const;
+    bool hasTransform() const { return transform != glm::dmat4(1.0); }
+    /// Point i of the cloud in document world coordinates (transform applied).
+    glm::dvec3 transformedWorld(std::size_t i) const;
 };
+
+/// `transform` (world → world) expressed for coordinates relative to `origin`:
+/// translate(−origin) · transform · translate(origin). What a renderer or a scan-frame algorithm
+/// applies to positions stored relative to `origin`.
+glm::dmat4 transformAbout(const glm::dmat4& transform, const glm::dvec3& origin);
+
+/// The layer's cloud with the transform applied and hidden/deleted points dropped when
+/// `visibleOnly` (positions only, same origin as the layer's cloud). Throws InvalidStateError for
+/// a mesh layer.
+PointCloud transformedPoints(const ScanLayer& layer, bool visibleOnly);
+/// The layer's mesh with the transform applied (same origin). Throws InvalidStateError for a cloud.
+Mesh transformedMesh(const ScanLayer& layer);
 
 /// A scan layer named by a project file whose geometry is not loaded: the model cannot read
 /// point-cloud files, so loadProject keeps these and io/scan_layer_io.h turns them into layers.
@@ -67,16 +90,17 @@ struct ScanLayerRef {
     /// Point index ranges [begin, end) with the state bit set, flattened: b0, e0, b1, e1, …
     std::vector<std::uint32_t> hiddenRanges;
     std::vector<std::uint32_t> deletedRanges;
+    glm::dmat4 transform{1.0};  // ScanLayer::transform; identity when the file has none
 };
 
 /// The layer's cloud without its deleted points (hidden ones are kept: hiding is a view choice),
 /// every attribute carried along. Throws InvalidStateError for a mesh layer.
 PointCloud pointsWithoutDeleted(const ScanLayer& layer);
 
-/// The reference a project file keeps for a loaded layer: its file, visibility and the index
-/// ranges of hidden and deleted points (the selection is view state and is not kept).
+/// The reference a project file keeps for a loaded layer: its file, visibility, its transform and
+/// the index ranges of hidden and deleted points (the selection is view state and is not kept).
 ScanLayerRef scanLayerRef(const ScanLayer& layer);
-/// Sets `layer`'s point states (and visibility) from a reference. Throws InvalidArgumentError if a
+/// Sets `layer`'s point states (and visibility and transform) from a reference. Throws InvalidArgumentError if a
 /// range reaches beyond the layer's points (the file changed since the project was saved).
 void applyScanLayerRef(ScanLayer& layer, const ScanLayerRef& ref);
 
