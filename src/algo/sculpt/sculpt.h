@@ -23,7 +23,8 @@
 // a 1e-16 m skin). Behind a start cap lies what the previous step left: empty space in front of a
 // wall for '-$', solid for '+#', the void of the previous difference box, the solid of the previous
 // union box — so the extension does not change the result as long as nothing else lies within
-// `margin` of the cap.
+// `margin` of the cap. (A first code '-#' or '+$' has the wall's solid or the open air behind it:
+// no margin there.)
 //
 // Errors: InvalidArgumentError for an empty or non-finite coarse mesh, boxes with zero/non-finite
 // depth or degenerate bases, or when both paths fail (the message says why each failed).
@@ -43,10 +44,11 @@ struct SculptOptions {
     double margin = 1e-4;         // metres, see above
     bool checkOutput = true;      // run checkMesh on the fast path's output (and fall back if it fails)
     bool mergeCoplanar = true;    // merge coplanar triangles into polygon faces (mergeCoplanarTriangles)
+    bool staged = true;           // false: one boolean per box in Algorithm 1 order (the paper's way)
 };
 
 struct SculptStats {
-    std::string path;             // "corefinement (staged)", "corefinement (sequential)", "nef (staged)", …
+    std::string path;             // "corefinement (staged)", "nef (staged)", "corefinement (sequential: why)", …
     std::string fallbackReason;   // why the fast path was not used; empty when it was
     std::size_t boxCount = 0;
     std::size_t stageCount = 0;   // codes per face, maximum over faces

@@ -2,6 +2,7 @@
 
 #include "model/error.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -194,7 +195,7 @@ std::vector<SculptBox> buildSculptBoxes(const PlacedElement& element, int elemen
                 start = best->polygon;
             }
             // Orient the start polygon counter-clockwise about the extrusion direction.
-            if (glm::dot(newellNormal(start), dir) < 0.0) start.assign(start.rbegin(), start.rend());
+            if (glm::dot(newellNormal(start), dir) < 0.0) std::reverse(start.begin(), start.end());
             try {
                 box.base = shrinkPolygon(start, dir, code.offset);
             } catch (const InvalidArgumentError& e) {

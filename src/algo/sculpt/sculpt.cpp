@@ -1,0 +1,457 @@
+#include "algo/sculpt/sculpt.h"
+
+#include "algo/sculpt/polygon_triangulation.h"
+#include "algo/sculpt/sculpt_internal.h"
+#include "model/error.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <unordered_map>
+
+namespace fenestra::sculpt {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+glm::dvec3 newell(const std::vector<glm::dvec3>& pts, const std::vector<std::uint32_t>& f) {
+    glm::dvec3 n(0.0);
+    for (std::size_t i = 0; i < f.size(); ++i) {
+        const glm::dvec3& a = pts[f[i]];
+        const glm::dvec3& b = pts[f[(i + 1) % f.size()]];
+        n.x += (a.y - b.y) * (a.z + b.z);
+        n.y += (a.z - b.z) * (a.x + b.x);
+        n.z += (a.x - b.x) * (a.y + b.y);
+    }
+    return 0.5 * n;
+}
+
+std::uint64_t edgeKey(std::uint32_t a, std::uint32_t b) {
+    return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
+}
+
+// The margin is harmless where the start cap has empty space (difference) or solid (union) behind
+// it — every case but a first code '-#' (solid wall behind) or '+$' (open air behind).
+double marginOf(const SculptBox& b, double margin) {
+    if (b.code == 0 && ((b.op == SculptOp::Difference && b.direction == SculptDirection::OutOf) ||
+                        (b.op == SculptOp::Union && b.direction == SculptDirection::Into)))
+        return 0.0;
+    return margin;
+}
+
+// A box with its margin, prepared for the overlap tests.
+struct BoxShape {
+    std::vector<glm::dvec3> points;
+    std::vector<glm::dvec3> axes;  // unit face normals
+    glm::dvec3 lo{0.0}, hi{0.0};
+};
+
+BoxShape shapeOf(const SculptBox& b, double margin) {
+    margin = marginOf(b, margin);
+    BoxShape s;
+    const glm::dvec3 axis = b.extrusion / b.depth();
+    const glm::dvec3 back = -axis * margin;
+    for (const auto& p : b.base) {
+        s.points.push_back(p + back);
+        s.points.push_back(p + b.extrusion + axis * margin);
+    }
+    for (const PrismFace& f : prismFaces(b))
+        if (f.area > 0.0) s.axes.push_back(f.normal);
+    s.lo = s.hi = s.points[0];
+    for (const auto& p : s.points) {
+        s.lo = glm::min(s.lo, p);
+        s.hi = glm::max(s.hi, p);
+    }
+    return s;
+}
+
+// Separating-axis test over the face normals of both (convex hulls of the) prisms. Conservative:
+// may report contact where there is none (never the opposite). `gap` > 0 asks "are they apart by
+// more than gap" (touching counts as contact), gap < 0 "do their interiors overlap by more than |gap|".
+bool mayMeet(const BoxShape& a, const BoxShape& b, double gap) {
+    for (int k = 0; k < 3; ++k)
+        if (a.hi[k] + gap < b.lo[k] || b.hi[k] + gap < a.lo[k]) return false;
+    const auto separates = [&](const glm::dvec3& n) {
+        double a0 = 1e300, a1 = -1e300, b0 = 1e300, b1 = -1e300;
+        for (const auto& p : a.points) {
+            const double d = glm::dot(p, n);
+            a0 = std::min(a0, d);
+            a1 = std::max(a1, d);
+        }
+        for (const auto& p : b.points) {
+            const double d = glm::dot(p, n);
+            b0 = std::min(b0, d);
+            b1 = std::max(b1, d);
+        }
+        return a1 + gap < b0 || b1 + gap < a0;
+    };
+    for (const auto& n : a.axes)
+        if (separates(n)) return false;
+    for (const auto& n : b.axes)
+        if (separates(n)) return false;
+    return true;
+}
+
+// Candidate pairs by sweep along the axis of largest extent.
+template <class F>
+void forCandidatePairs(const std::vector<BoxShape>& shapes, double gap, F&& f) {
+    if (shapes.empty()) return;
+    glm::dvec3 lo = shapes[0].lo, hi = shapes[0].hi;
+    for (const auto& s : shapes) {
+        lo = glm::min(lo, s.lo);
+        hi = glm::max(hi, s.hi);
+    }
+    const glm::dvec3 ext = hi - lo;
+    const int ax = ext.x >= ext.y && ext.x >= ext.z ? 0 : (ext.y >= ext.z ? 1 : 2);
+    std::vector<std::size_t> order(shapes.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return shapes[a].lo[ax] < shapes[b].lo[ax]; });
+    for (std::size_t i = 0; i < order.size(); ++i) {
+        const BoxShape& a = shapes[order[i]];
+        for (std::size_t j = i + 1; j < order.size(); ++j) {
+            const BoxShape& b = shapes[order[j]];
+            if (b.lo[ax] > a.hi[ax] + std::abs(gap)) break;
+            f(order[i], order[j]);
+        }
+    }
+}
+
+// Appends the prism (with margin) to `m`, caps triangulated (ear clipping: caps may be non-convex).
+void appendBox(Mesh& m, const SculptBox& b, double margin) {
+    const Mesh box = boxMesh(b, marginOf(b, margin));
+    const auto base = static_cast<std::uint32_t>(m.vertices.size());
+    m.vertices.insert(m.vertices.end(), box.vertices.begin(), box.vertices.end());
+    const std::size_t n = b.base.size();
+    const glm::dvec3 axis = b.extrusion / b.depth();
+    std::vector<std::array<std::uint32_t, 3>> tris;
+    if (n == 3) {
+        tris.push_back({0, 1, 2});
+    } else if (n == 4) {
+        tris.push_back({0, 1, 2});
+        tris.push_back({0, 2, 3});
+    } else if (!triangulatePolygon({projectToPlane(b.base, axis)}, tris)) {
+        throw InvalidArgumentError("sculpt: element " + std::to_string(b.element) + ", face " + std::to_string(b.face) +
+                                   ", code " + std::to_string(b.code) + ": the box base cannot be triangulated");
+    }
+    for (const auto& t : tris) {
+        // boxMesh: vertices 0..n-1 the base, n..2n-1 the far cap.
+        m.faces.push_back({base + t[2], base + t[1], base + t[0]});
+        m.faces.push_back({base + static_cast<std::uint32_t>(n) + t[0], base + static_cast<std::uint32_t>(n) + t[1],
+                           base + static_cast<std::uint32_t>(n) + t[2]});
+    }
+    for (std::size_t i = 2; i < box.faces.size(); ++i) {
+        const auto& q = box.faces[i];
+        m.faces.push_back({base + q[0], base + q[1], base + q[2]});
+        m.faces.push_back({base + q[0], base + q[2], base + q[3]});
+    }
+}
+
+void validateCoarse(const Mesh& coarse) {
+    if (coarse.faces.empty()) throw InvalidArgumentError("sculpt: the coarse mesh has no faces");
+    for (const auto& v : coarse.vertices)
+        if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
+            throw InvalidArgumentError("sculpt: the coarse mesh has a non-finite vertex");
+    for (std::size_t f = 0; f < coarse.faces.size(); ++f) {
+        if (coarse.faces[f].size() < 3) throw InvalidArgumentError("sculpt: face " + std::to_string(f) + " of the coarse mesh has fewer than 3 vertices");
+        for (auto i : coarse.faces[f])
+            if (i >= coarse.vertices.size())
+                throw InvalidArgumentError("sculpt: face " + std::to_string(f) + " of the coarse mesh has vertex index " + std::to_string(i) +
+                                           " out of range");
+    }
+}
+
+void validateBoxes(const std::vector<SculptBox>& boxes) {
+    for (std::size_t i = 0; i < boxes.size(); ++i) {
+        const SculptBox& b = boxes[i];
+        const std::string who = "sculpt: box " + std::to_string(i) + " (element " + std::to_string(b.element) + ", face " +
+                                std::to_string(b.face) + ", code " + std::to_string(b.code) + ")";
+        const double d = b.depth();
+        if (!(d > 0.0) || !std::isfinite(d)) throw InvalidArgumentError(who + " has zero or non-finite depth");
+        if (b.base.size() < 3) throw InvalidArgumentError(who + " has a base of fewer than 3 vertices");
+        for (const auto& p : b.base)
+            if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) throw InvalidArgumentError(who + " has a non-finite vertex");
+        if (!(b.volume() > 0.0)) throw InvalidArgumentError(who + " has a base of zero area");
+    }
+}
+
+Mesh meshOf(const detail::TriSoup& soup, const glm::dvec3& origin) {
+    Mesh m;
+    m.origin = origin;
+    m.vertices = soup.points;
+    m.faces.reserve(soup.triangles.size());
+    for (const auto& t : soup.triangles) m.faces.push_back({t[0], t[1], t[2]});
+    return m;
+}
+
+// Triangles of a polygon: ear clipping (faces may be non-convex after the coplanar merge), a fan when
+// that fails (a degenerate face, which checkMesh reports anyway).
+void triangulateFace(const Mesh& m, const std::vector<std::uint32_t>& f, std::vector<std::array<std::uint32_t, 3>>& out) {
+    if (f.size() == 3) {
+        out.push_back({f[0], f[1], f[2]});
+        return;
+    }
+    const glm::dvec3 n = newell(m.vertices, f);
+    if (glm::length(n) > 0.0) {
+        std::vector<glm::dvec3> pts;
+        pts.reserve(f.size());
+        for (auto v : f) pts.push_back(m.vertices[v]);
+        std::vector<std::array<std::uint32_t, 3>> tris;
+        if (triangulatePolygon({projectToPlane(pts, n)}, tris) && tris.size() == f.size() - 2) {
+            for (const auto& t : tris) out.push_back({f[t[0]], f[t[1]], f[t[2]]});
+            return;
+        }
+    }
+    for (std::size_t i = 1; i + 1 < f.size(); ++i) out.push_back({f[0], f[i], f[i + 1]});
+}
+
+detail::TriSoup soupOf(const Mesh& m) {
+    detail::TriSoup s;
+    s.points = m.vertices;
+    for (const auto& f : m.faces) {
+        bool valid = f.size() >= 3;
+        for (auto v : f) valid = valid && v < m.vertices.size();
+        if (valid) triangulateFace(m, f, s.triangles);
+    }
+    return s;
+}
+
+Mesh triangulated(const Mesh& m) { return meshOf(soupOf(m), m.origin); }
+
+struct Plan {
+    std::vector<detail::Operand> operands;
+    std::size_t stages = 0;
+    bool sequential = false;
+    std::string whySequential;
+};
+
+Plan plan(const std::vector<SculptBox>& boxes, double margin, bool staged) {
+    Plan p;
+    std::vector<BoxShape> shapes;
+    shapes.reserve(boxes.size());
+    for (const auto& b : boxes) {
+        shapes.push_back(shapeOf(b, margin));
+        p.stages = std::max(p.stages, static_cast<std::size_t>(b.code + 1));
+    }
+    // Precondition of the staging (sculpt.h): boxes of different faces with different ops must not
+    // share interior. Interior overlap below 1e-9 m is contact, which regularised booleans ignore.
+    if (staged) forCandidatePairs(shapes, -1e-9, [&](std::size_t i, std::size_t j) {
+        if (!p.whySequential.empty()) return;
+        const SculptBox &a = boxes[i], &b = boxes[j];
+        if (a.op == b.op || (a.element == b.element && a.face == b.face)) return;
+        if (mayMeet(shapes[i], shapes[j], -1e-9))
+            p.whySequential = "boxes of element " + std::to_string(a.element) + " face " + std::to_string(a.face) + " and element " +
+                              std::to_string(b.element) + " face " + std::to_string(b.face) + " have different ops and may overlap";
+    });
+    if (!staged) p.whySequential = "staging was switched off";
+    if (!p.whySequential.empty()) {
+        p.sequential = true;
+        for (const auto& b : boxes) {
+            detail::Operand op;
+            op.op = b.op;
+            op.stage = static_cast<std::size_t>(b.code);
+            appendBox(op.mesh, b, margin);
+            p.operands.push_back(std::move(op));
+        }
+        return p;
+    }
+    // Boxes of one operand must not even touch (one operand = one 2-manifold): neighbours found by
+    // the sweep get different colours (greedy), each colour of a (stage, op) is one operand.
+    std::vector<std::vector<std::size_t>> touching(boxes.size());
+    forCandidatePairs(shapes, 1e-9, [&](std::size_t i, std::size_t j) {
+        if (boxes[i].code != boxes[j].code || boxes[i].op != boxes[j].op) return;
+        if (mayMeet(shapes[i], shapes[j], 1e-9)) {
+            touching[i].push_back(j);
+            touching[j].push_back(i);
+        }
+    });
+    std::vector<int> colour(boxes.size(), -1);
+    int colours = 0;
+    for (std::size_t i = 0; i < boxes.size(); ++i) {
+        std::vector<char> used(static_cast<std::size_t>(colours) + 1, 0);
+        for (auto j : touching[i])
+            if (colour[j] >= 0) used[static_cast<std::size_t>(colour[j])] = 1;
+        int c = 0;
+        while (used[static_cast<std::size_t>(c)]) ++c;
+        colour[i] = c;
+        colours = std::max(colours, c + 1);
+    }
+    for (std::size_t k = 0; k < p.stages; ++k)
+        for (SculptOp op : {SculptOp::Difference, SculptOp::Union})
+            for (int c = 0; c < colours; ++c) {
+                detail::Operand operand;
+                operand.op = op;
+                operand.stage = k;
+                for (std::size_t i = 0; i < boxes.size(); ++i)
+                    if (static_cast<std::size_t>(boxes[i].code) == k && boxes[i].op == op && colour[i] == c) appendBox(operand.mesh, boxes[i], margin);
+                if (!operand.mesh.faces.empty()) p.operands.push_back(std::move(operand));
+            }
+    return p;
+}
+
+}  // namespace
+
+double meshVolume(const Mesh& mesh) {
+    double v = 0.0;
+    for (const auto& f : mesh.faces) {
+        if (f.size() < 3) continue;
+        const glm::dvec3& a = mesh.vertices[f[0]];
+        for (std::size_t i = 1; i + 1 < f.size(); ++i) v += glm::dot(a, glm::cross(mesh.vertices[f[i]], mesh.vertices[f[i + 1]]));
+    }
+    return v / 6.0;
+}
+
+std::string MeshCheck::summary() const {
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "%zu vertices, %zu faces: %s, %s, %s, %zu degenerate faces, %zu self-intersections, volume %.6g m3", vertices, faces,
+                  closed() ? "closed" : (std::to_string(boundaryEdges) + " boundary edges").c_str(),
+                  manifold() ? "2-manifold" : (std::to_string(nonManifoldEdges) + " non-manifold edges, " + std::to_string(nonManifoldVertices) + " non-manifold vertices").c_str(),
+                  oriented() ? "oriented" : (std::to_string(misorientedEdges) + " misoriented edges").c_str(), degenerateFaces, selfIntersections,
+                  volume);
+    return buf;
+}
+
+MeshCheck checkMesh(const Mesh& mesh) {
+    MeshCheck c;
+    c.vertices = mesh.vertices.size();
+    c.faces = mesh.faces.size();
+    // Directed-edge counts per undirected edge: (a<b uses, a>b uses).
+    std::unordered_map<std::uint64_t, std::pair<int, int>> edges;
+    edges.reserve(mesh.faces.size() * 4);
+    double scale = 0.0;
+    for (const auto& v : mesh.vertices) scale = std::max(scale, glm::length(v));
+    const double minArea = std::max(1e-300, 1e-20 * scale * scale);
+    for (const auto& f : mesh.faces) {
+        bool bad = f.size() < 3;
+        for (std::size_t i = 0; i < f.size() && !bad; ++i) {
+            if (f[i] >= mesh.vertices.size() || f[i] == f[(i + 1) % f.size()]) bad = true;
+        }
+        if (bad) {
+            ++c.degenerateFaces;
+            continue;
+        }
+        if (glm::length(newell(mesh.vertices, f)) <= minArea) ++c.degenerateFaces;
+        c.triangles += f.size() - 2;
+        for (std::size_t i = 0; i < f.size(); ++i) {
+            const std::uint32_t a = f[i], b = f[(i + 1) % f.size()];
+            auto& e = edges[edgeKey(a, b)];
+            (a < b ? e.first : e.second)++;
+        }
+    }
+    for (const auto& [k, e] : edges) {
+        const int n = e.first + e.second;
+        if (n == 1) ++c.boundaryEdges;
+        else if (n > 2) ++c.nonManifoldEdges;
+        else if (e.first != 1) ++c.misorientedEdges;
+    }
+    // Vertex fans: the corners at a vertex must form one chain through shared edges.
+    {
+        std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> corners(mesh.vertices.size());  // (prev, next)
+        for (const auto& f : mesh.faces) {
+            if (f.size() < 3) continue;
+            bool okFace = true;
+            for (auto i : f) okFace = okFace && i < mesh.vertices.size();
+            if (!okFace) continue;
+            for (std::size_t i = 0; i < f.size(); ++i) corners[f[i]].push_back({f[(i + f.size() - 1) % f.size()], f[(i + 1) % f.size()]});
+        }
+        std::vector<int> parent;
+        const auto find = [&](int x) {
+            while (parent[static_cast<std::size_t>(x)] != x) x = parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
+            return x;
+        };
+        for (const auto& cs : corners) {
+            if (cs.size() < 2) continue;
+            parent.resize(cs.size());
+            std::iota(parent.begin(), parent.end(), 0);
+            std::unordered_map<std::uint32_t, int> seen;  // neighbour vertex → a corner using the edge
+            int groups = static_cast<int>(cs.size());
+            for (std::size_t i = 0; i < cs.size(); ++i)
+                for (std::uint32_t nb : {cs[i].first, cs[i].second}) {
+                    auto [it, inserted] = seen.emplace(nb, static_cast<int>(i));
+                    if (!inserted) {
+                        const int a = find(it->second), b = find(static_cast<int>(i));
+                        if (a != b) {
+                            parent[static_cast<std::size_t>(a)] = b;
+                            --groups;
+                        }
+                    }
+                }
+            if (groups > 1) ++c.nonManifoldVertices;
+        }
+    }
+    c.selfIntersections = detail::countSelfIntersections(soupOf(mesh));
+    c.volume = meshVolume(mesh);
+    return c;
+}
+
+SculptResult sculpt(const Mesh& coarse, const std::vector<PlacedElement>& elements, const SculptOptions& options) {
+    return sculpt(coarse, buildSculptBoxes(elements), options);
+}
+
+SculptResult sculpt(const Mesh& coarse, const std::vector<SculptBox>& boxes, const SculptOptions& options) {
+    const auto tStart = Clock::now();
+    validateCoarse(coarse);
+    validateBoxes(boxes);
+    if (!(options.margin >= 0.0) || !std::isfinite(options.margin)) throw InvalidArgumentError("sculpt: the margin must be a finite number >= 0");
+    SculptResult result;
+    SculptStats& st = result.stats;
+    st.boxCount = boxes.size();
+
+    auto t0 = Clock::now();
+    Plan pl = plan(boxes, options.margin, options.staged);
+    st.stageCount = pl.stages;
+    st.operandCount = pl.operands.size();
+    st.msPlan = msSince(t0);
+    const std::string mode = pl.sequential ? "sequential: " + pl.whySequential : "staged";
+    const Mesh coarseTris = triangulated(coarse);
+
+    detail::TriSoup soup;
+    detail::BooleanTimes times;
+    bool done = false;
+    if (options.path != SculptOptions::Path::Nef) {
+        std::string why;
+        if (detail::corefineAll(coarseTris, pl.operands, soup, why, times)) {
+            if (options.checkOutput) {
+                t0 = Clock::now();
+                const MeshCheck chk = checkMesh(meshOf(soup, coarse.origin));
+                st.msCheck = msSince(t0);
+                if (chk.ok()) done = true;
+                else why = "the corefinement output fails the checks: " + chk.summary();
+            } else {
+                done = true;
+            }
+        }
+        if (done) {
+            st.path = "corefinement (" + mode + ")";
+        } else {
+            st.fallbackReason = why;
+            if (options.path == SculptOptions::Path::Corefinement) throw InvalidArgumentError("sculpt: " + why);
+        }
+    } else {
+        st.fallbackReason = "the exact path was requested";
+    }
+    if (!done) {
+        try {
+            soup = detail::nefAll(coarseTris, pl.operands, times);
+        } catch (const InvalidArgumentError& e) {
+            throw InvalidArgumentError(std::string(e.what()) + (st.fallbackReason.empty() ? "" : "; the fast path refused: " + st.fallbackReason));
+        } catch (const std::exception& e) {
+            throw InvalidArgumentError("sculpt (exact path): " + std::string(e.what()) +
+                                       (st.fallbackReason.empty() ? "" : "; the fast path refused: " + st.fallbackReason));
+        }
+        st.path = "nef (" + mode + ")";
+    }
+    st.msConvert = times.convert;
+    st.msBoolean = times.boolean;
+    t0 = Clock::now();
+    result.mesh = meshOf(soup, coarse.origin);
+    if (options.mergeCoplanar) result.mesh = mergeCoplanarTriangles(result.mesh);
+    st.msOutput = times.output + msSince(t0);
+    st.msTotal = msSince(tStart);
+    return result;
+}
+
+}  // namespace fenestra::sculpt

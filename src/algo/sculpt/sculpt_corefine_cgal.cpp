@@ -1,0 +1,140 @@
+// The fast path of sculpt.h: CGAL corefinement (exact predicates, constructions rounded to double),
+// and the self-intersection count of checkMesh. One of the two CGAL translation units of sculpting.
+#include "algo/sculpt/sculpt_internal.h"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/corefinement.h>
+#include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/orientation.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/boost/graph/helpers.h>
+
+#include <chrono>
+#include <exception>
+
+namespace fenestra::sculpt::detail {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using SM = CGAL::Surface_mesh<K::Point_3>;
+namespace PMP = CGAL::Polygon_mesh_processing;
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+bool toSurfaceMesh(const Mesh& m, SM& sm, std::string& why, const char* what) {
+    std::vector<K::Point_3> pts;
+    pts.reserve(m.vertices.size());
+    for (const auto& v : m.vertices) pts.emplace_back(v.x, v.y, v.z);
+    std::vector<std::vector<std::size_t>> polys;
+    polys.reserve(m.faces.size());
+    for (const auto& f : m.faces) polys.emplace_back(f.begin(), f.end());
+    if (!PMP::is_polygon_soup_a_polygon_mesh(polys)) {
+        why = std::string(what) + " is not a 2-manifold polygon mesh";
+        return false;
+    }
+    PMP::polygon_soup_to_polygon_mesh(pts, polys, sm);
+    if (!PMP::triangulate_faces(sm)) {
+        why = std::string(what) + ": a face could not be triangulated";
+        return false;
+    }
+    return true;
+}
+
+}  // namespace
+
+bool corefineAll(const Mesh& coarse, const std::vector<Operand>& operands, TriSoup& out, std::string& why, BooleanTimes& times) {
+    auto t0 = std::chrono::steady_clock::now();
+    SM model;
+    if (!toSurfaceMesh(coarse, model, why, "the coarse mesh")) return false;
+    if (!CGAL::is_closed(model)) {
+        why = "the coarse mesh is not closed";
+        return false;
+    }
+    if (PMP::does_self_intersect(model)) {
+        why = "the coarse mesh intersects itself";
+        return false;
+    }
+    if (!PMP::does_bound_a_volume(model)) {
+        why = "the coarse mesh does not bound a volume (orientation or nesting)";
+        return false;
+    }
+    times.convert += msSince(t0);
+    for (std::size_t i = 0; i < operands.size(); ++i) {
+        const Operand& op = operands[i];
+        t0 = std::chrono::steady_clock::now();
+        SM cutter;
+        if (!toSurfaceMesh(op.mesh, cutter, why, "a box operand")) return false;
+        times.convert += msSince(t0);
+        t0 = std::chrono::steady_clock::now();
+        bool ok = false;
+        try {
+            const auto np = CGAL::parameters::throw_on_self_intersection(true);
+            if (op.op == SculptOp::Difference)
+                ok = PMP::corefine_and_compute_difference(model, cutter, model, np, CGAL::parameters::default_values(), CGAL::parameters::default_values());
+            else
+                ok = PMP::corefine_and_compute_union(model, cutter, model, np, CGAL::parameters::default_values(), CGAL::parameters::default_values());
+        } catch (const std::exception& e) {
+            why = "corefinement threw at operand " + std::to_string(i) + " (stage " + std::to_string(op.stage + 1) + "): " + e.what();
+            return false;
+        }
+        times.boolean += msSince(t0);
+        if (!ok) {
+            why = "corefinement refused operand " + std::to_string(i) + " (stage " + std::to_string(op.stage + 1) +
+                  "): the result would not be a 2-manifold";
+            return false;
+        }
+    }
+    t0 = std::chrono::steady_clock::now();
+    out.points.clear();
+    out.triangles.clear();
+    std::vector<std::uint32_t> index(model.number_of_vertices() + model.number_of_removed_vertices(), 0);
+    for (auto v : model.vertices()) {
+        index[v.idx()] = static_cast<std::uint32_t>(out.points.size());
+        const auto& p = model.point(v);
+        out.points.emplace_back(p.x(), p.y(), p.z());
+    }
+    for (auto f : model.faces()) {
+        std::array<std::uint32_t, 3> tri{};
+        int k = 0;
+        for (auto v : CGAL::vertices_around_face(model.halfedge(f), model)) {
+            if (k < 3) tri[static_cast<std::size_t>(k)] = index[v.idx()];
+            ++k;
+        }
+        if (k != 3) {
+            why = "corefinement produced a face with " + std::to_string(k) + " vertices";
+            return false;
+        }
+        out.triangles.push_back(tri);
+    }
+    times.output += msSince(t0);
+    return true;
+}
+
+std::size_t countSelfIntersections(const TriSoup& soup) {
+    if (soup.triangles.empty()) return 0;
+    try {
+        std::vector<K::Point_3> pts;
+        pts.reserve(soup.points.size());
+        for (const auto& p : soup.points) pts.emplace_back(p.x, p.y, p.z);
+        std::vector<std::array<std::size_t, 3>> polys;
+        polys.reserve(soup.triangles.size());
+        for (const auto& t : soup.triangles) polys.push_back({t[0], t[1], t[2]});
+        // Orienting a soup duplicates non-manifold vertices, so the result is a valid polygon mesh;
+        // triangles touching there then count as intersecting, which they geometrically are.
+        PMP::orient_polygon_soup(pts, polys);
+        SM sm;
+        PMP::polygon_soup_to_polygon_mesh(pts, polys, sm);
+        std::vector<std::pair<SM::Face_index, SM::Face_index>> pairs;
+        PMP::self_intersections(faces(sm), sm, std::back_inserter(pairs));
+        return pairs.size();
+    } catch (const std::exception&) {
+        return soup.triangles.size();  // a soup CGAL cannot even examine is not a valid surface
+    }
+}
+
+}  // namespace fenestra::sculpt::detail
