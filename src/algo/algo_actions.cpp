@@ -4,6 +4,7 @@
 #include "algo/facade_export.h"
 #include "algo/lidar/lidar_actions.h"
 #include "algo/meta_image.h"
+#include "algo/template_actions.h"
 #include "model/error.h"
 
 #include <algorithm>
@@ -116,6 +117,7 @@ ActionRegistry makeStandardActions(std::shared_ptr<ImageCache> images) {
     registerModelActions(r);
     registerAlgoActions(r, std::move(images));
     lidar::registerLidarActions(r);
+    registerTemplateActions(r);  // template library, fitting, sculpting (issue 6)
     return r;
 }
 

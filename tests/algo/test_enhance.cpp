@@ -1,0 +1,226 @@
+// The end-to-end enhancement (issue 6): rectification of the coarse model onto the walls, the
+// enhance pipeline on a synthetic scan with known windows (right template, closed sculpted mesh with
+// less volume than the coarse one), and the document actions template-load / template-assign /
+// fit-templates / sculpt / enhance as single undo steps with clear errors.
+
+#include "algo/algo_actions.h"
+#include "algo/lidar/enhance_pipeline.h"
+#include "algo/synth/building_spec.h"
+#include "algo/synth/ground_truth.h"
+#include "algo/template_actions.h"
+#include "io/mesh_io.h"
+#include "io/offc_io.h"
+#include "model/actions/action_registry.h"
+#include "model/error.h"
+#include "model/project_file.h"
+
+#include "common/temp_dir.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+using namespace fenestra;
+using namespace fenestra::lidar;
+using fenestra::test::TempDir;
+
+namespace {
+
+// Windows 1.4 × 1.8 m, 0.25 m deep, six columns on five 3.2 m floors (the LiDAR split tests' building).
+synth::BuildingSpec gridBuilding() {
+    synth::BuildingSpec b;
+    b.name = "grid";
+    b.width = 24.0;
+    b.depth = 12.0;
+    b.floorHeights = {3.2, 3.2, 3.2, 3.2, 3.2};
+    b.parapet = 0.0;
+    b.walls[0].grid = {6, 1.4, 1.8, 0.7, 0.25, {}, {}};
+    b.walls[1].grid = {3, 1.2, 1.6, 0.8, 0.2, {}, {}};
+    b.walls[2].grid = {6, 1.2, 1.6, 0.8, 0.2, {}, {}};
+    b.walls[3].grid = {3, 1.2, 1.6, 0.8, 0.2, {}, {}};
+    return b;
+}
+
+const synth::SynthOutput& scan() {
+    static const synth::SynthOutput out = [] {
+        synth::SynthSettings s;
+        s.scan.targetPoints = 100000;
+        s.scan.sigma = 0.01;
+        s.scan.seed = 3;
+        s.occluders = synth::OccluderPreset::None;
+        return synth::synthesize(gridBuilding(), s);
+    }();
+    return out;
+}
+
+const FaceCode kRecess{SculptOp::Difference, 0.25, 0.0, SculptDirection::Into};
+
+std::vector<CodedPlanarMesh> templates() {
+    return {rectangleTemplate("small", 0.9, 1.1, {kRecess}), rectangleTemplate("window", 1.4, 1.8, {kRecess}),
+            rectangleTemplate("wide", 2.4, 1.8, {kRecess})};
+}
+
+void installIo() { installTemplateFileIo({[](const std::string& p) { return readCodedMesh(p); }, [](const std::string& p, const Mesh& m) { writeMesh(p, m); }}); }
+
+// A session holding the synthetic scan and its coarse model as layers.
+Session scanSession() {
+    Session s;
+    ScanLayer cloud;
+    cloud.id = s.document().scans().allocateId();
+    cloud.name = "grid_scan.ply";
+    cloud.cloud = std::make_shared<const PointCloud>(scan().scan.cloud);
+    s.document().scans().add(std::move(cloud));
+    ScanLayer mesh;
+    mesh.id = s.document().scans().allocateId();
+    mesh.name = "grid_coarse.obj";
+    mesh.mesh = std::make_shared<const Mesh>(scan().coarse);
+    s.document().scans().add(std::move(mesh));
+    return s;
+}
+
+ActionArgs args(const std::string& baseDir, std::vector<std::string> positional, std::map<std::string, std::string> named) {
+    ActionArgs a;
+    a.positional = std::move(positional);
+    a.named = std::move(named);
+    a.baseDir = baseDir;
+    return a;
+}
+
+}  // namespace
+
+TEST(EnhanceRectify, MovesTheMatchingFaceOntoTheWallPlane) {
+    Mesh box = scan().coarse;  // front face at y = 0 (building frame), normal −y
+    WallFrame2D fr;
+    fr.origin = {0.0, -0.3, 0.0};  // the wall 0.3 m in front of the model's face
+    fr.u = {1, 0, 0};
+    fr.v = {0, 0, 1};
+    fr.normal = {0, -1, 0};
+    fr.width = 24.0;
+    fr.height = 16.0;
+    std::vector<int> faces;
+    const Mesh r = rectifyToWalls(box, {fr}, &faces);
+    ASSERT_EQ(faces.size(), 1u);
+    for (std::uint32_t v : r.faces[static_cast<std::size_t>(faces[0])]) EXPECT_NEAR(r.vertices[v].y, -0.3, 1e-12);
+    const double before = sculpt::meshVolume(box), after = sculpt::meshVolume(r);
+    EXPECT_NEAR(after - before, 0.3 * 24.0 * 16.0, 1e-6) << "the face was pushed out by 0.3 m";
+    WallFrame2D nowhere = fr;
+    nowhere.normal = {0, 0, 1};  // horizontal: no vertical face along it
+    nowhere.u = {1, 0, 0};
+    nowhere.v = {0, -1, 0};
+    EXPECT_THROW(rectifyToWalls(box, {nowhere}), InvalidArgumentError);
+}
+
+TEST(EnhancePipeline, SyntheticWallGetsTheTrueTemplateAndAClosedMesh) {
+    const auto& sc = scan();
+    EnhanceParams p;
+    std::vector<std::string> stages;
+    const auto ts = templates();
+    const EnhanceResult r = runEnhance(sc.scan.cloud, sc.coarse, ts, p, [&](const std::string& s) { stages.push_back(s); });
+    EXPECT_EQ(stages, (std::vector<std::string>{"map", "split", "fit", "sculpt", "check", "done"}));
+    ASSERT_EQ(r.placements.size(), 1u);
+    int right = 0;
+    for (const WallPlacement& w : r.placements[0]) right += w.templateName == "window";
+    const int n = static_cast<int>(r.placements[0].size());
+    std::printf("[ enhance  ] %d of %d placements chose the true template; %zu boxes, %s; map %.2f s split %.2f s fit %.2f s sculpt %.2f s\n",
+                right, n, r.sculpted.stats.boxCount, r.check.summary().c_str(), r.seconds.at("map"), r.seconds.at("split"), r.seconds.at("fit"),
+                r.seconds.at("sculpt"));
+    EXPECT_GE(n, 28) << "30 windows on the front wall";
+    // The fitting's own accuracy (>= 98 % against scaled variants) is tested in test_template_fitting;
+    // here a decoy 1 m wider than the truth must not win more than one window in ten.
+    EXPECT_GE(right, static_cast<int>(0.9 * n));
+    EXPECT_TRUE(r.check.ok()) << r.check.summary();
+    // Every recess removes 1.4 × 1.8 × 0.25 m³ (the boxes do not overlap and lie inside the wall).
+    const double coarse = sculpt::meshVolume(r.split.mapping.rectified);
+    double removed = 0;
+    for (const WallPlacement& w : r.placements[0]) {
+        const auto& t = ts[static_cast<std::size_t>(w.placement.templateIndex)];
+        removed += t.bounds().width() * t.bounds().height() * 0.25;
+    }
+    EXPECT_NEAR(coarse - r.check.volume, removed, 1e-6 * coarse);
+    const nlohmann::json j = enhanceToJson(r, sc.scan.cloud, ts);
+    for (const char* k : {"map", "split", "fit", "sculpt", "total"}) EXPECT_TRUE(j["stages"].contains(k)) << k;
+    EXPECT_EQ(j["walls"][0]["placements"].size(), r.placements[0].size());
+    EXPECT_TRUE(j["mesh"]["ok"].get<bool>());
+    EXPECT_THROW(runEnhance(sc.scan.cloud, sc.coarse, {}, p), InvalidArgumentError);
+}
+
+TEST(TemplateActions, FitAssignSculptAreUndoableStepsOnTheDocument) {
+    installIo();
+    TempDir dir;
+    for (const auto& t : templates()) writeCodedMesh(dir.file(t.name + ".offc"), t);
+    const ActionRegistry reg = makeStandardActions();
+    Session s = scanSession();
+    s.setProjectPath(dir.file("p.fenestra"));
+    reg.run(s, "facade-split", args(dir.path().string(), {}, {}));
+    reg.run(s, "template-load", args(dir.path().string(), {"window.offc"}, {}));
+    reg.run(s, "template-load", args(dir.path().string(), {"small.offc"}, {}));
+    EXPECT_THROW(reg.run(s, "template-load", args(dir.path().string(), {"window.offc"}, {})), InvalidArgumentError) << "name taken";
+    EXPECT_THROW(reg.run(s, "template-load", args(dir.path().string(), {"missing.offc"}, {})), IoError);
+    const std::size_t steps = s.undoStack().size();
+    const std::string before = canonicalDump(s.document());
+
+    reg.run(s, "fit-templates", args(dir.path().string(), {}, {}));
+    EXPECT_EQ(s.undoStack().size(), steps + 1) << "fit-templates is one undo step";
+    const auto used = s.document().shapesUsingTemplate("window");
+    std::printf("[ enhance  ] fit-templates placed 'window' on %zu tiles, 'small' on %zu\n", used.size(), s.document().shapesUsingTemplate("small").size());
+    EXPECT_GE(used.size(), 28u);
+    EXPECT_LE(s.document().shapesUsingTemplate("small").size(), 1u);
+
+    reg.run(s, "sculpt", args(dir.path().string(), {}, {{"out", "detailed.obj"}}));
+    const Mesh out = readMesh(dir.file("detailed.obj"));
+    const sculpt::MeshCheck mc = sculpt::checkMesh(out);
+    EXPECT_TRUE(mc.ok()) << mc.summary();
+    EXPECT_LT(mc.volume, sculpt::meshVolume(scan().coarse) + 24.0 * 16.0 * 0.05) << "recesses removed volume";
+    EXPECT_EQ(s.undoStack().size(), steps + 1) << "sculpt does not change the document";
+
+    // A template pushed off the wall is named by its tile.
+    const std::string tile = s.document().pathOf(used.front());
+    reg.run(s, "template-assign", args(dir.path().string(), {tile}, {{"template", "window"}, {"offset", "-5000,0"}}));
+    try {
+        reg.run(s, "sculpt", args(dir.path().string(), {}, {{"out", "bad.obj"}}));
+        ADD_FAILURE() << "a template outside the wall must be refused";
+    } catch (const InvalidArgumentError& e) {
+        EXPECT_NE(std::string(e.what()).find("tile " + tile), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(std::filesystem::exists(dir.file("bad.obj")));
+    s.undoStack().undo();  // the bad assignment
+    s.undoStack().undo();  // the fitting
+    EXPECT_EQ(canonicalDump(s.document()), before);
+    EXPECT_THROW(reg.run(s, "template-remove", args(dir.path().string(), {"nope"}, {})), InvalidArgumentError);
+}
+
+TEST(TemplateActions, EnhanceIsOneStepAndSavesASelfContainedProject) {
+    installIo();
+    TempDir dir;
+    for (const auto& t : templates()) writeCodedMesh(dir.file(t.name + ".offc"), t);
+    const ActionRegistry reg = makeStandardActions();
+    Session s = scanSession();
+    s.setProjectPath(dir.file("e.fenestra"));
+    const std::string empty = canonicalDump(s.document());
+    reg.run(s, "enhance", args(dir.path().string(), {}, {{"out", "e.ply"}, {"templates", "window.offc,wide.offc"}}));
+    EXPECT_EQ(s.undoStack().size(), 1u);
+    EXPECT_EQ(s.document().templates().size(), 2u);
+    EXPECT_GE(s.document().shapesUsingTemplate("window").size() + s.document().shapesUsingTemplate("wide").size(), 28u);
+    EXPECT_GE(s.document().shapesUsingTemplate("window").size(), 25u);
+    EXPECT_TRUE(sculpt::checkMesh(readMesh(dir.file("e.ply"))).ok());
+    saveProject(s.document(), dir.file("e.fenestra"));
+    const auto loaded = loadProject(dir.file("e.fenestra"));
+    EXPECT_EQ(loaded->templates().size(), 2u);
+    EXPECT_EQ(canonicalDump(*loaded), canonicalDump(s.document()));
+    s.undoStack().undo();
+    EXPECT_EQ(canonicalDump(s.document()), empty);
+    // A template file that does not parse: nothing changes, the message names file, line and column.
+    std::ofstream(dir.file("broken.offc")) << "OFFC\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3 {-(0.5/0)x}\n";
+    try {
+        reg.run(s, "enhance", args(dir.path().string(), {}, {{"out", "f.obj"}, {"templates", "broken.offc"}}));
+        ADD_FAILURE() << "a broken template must be refused";
+    } catch (const ParseError& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("broken.offc"), std::string::npos) << m;
+        EXPECT_NE(m.find("line 7"), std::string::npos) << m;
+        EXPECT_NE(m.find("column"), std::string::npos) << m;
+    }
+    EXPECT_EQ(canonicalDump(s.document()), empty);
+}
