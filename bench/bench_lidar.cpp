@@ -1,21 +1,34 @@
-// LiDAR façade pipeline speed (issue 5) beside Peethambaran & Wang 2017, Table 2 (3.6 GHz CPU):
+// LiDAR façade pipeline (issue 5) beside Peethambaran & Wang 2017, Table 2 (3.6 GHz CPU):
 // 4.7 million points mapped in 0.874 min and split in 69.05 min; 410 thousand in 0.169 and 7.395 min.
 // Targets here: mapping + splitting of 4.7 M points under 10 s, 410 k under 1 s, single core
 // (run with taskset -c 0). Scans come from the synthetic scanner (five-floor grid building, paper
 // occluders: 25 % of wall 0 hidden, sigma 0.02 m), generated in memory; the scan time is not counted.
 // Baseline in the same run: one pass over the points computing their bounding box, so the ratio says
-// how many such passes the pipeline costs. Each size runs 3 times; the table shows the fastest run.
+// how many such passes the pipeline costs. Each size and plane segmentation method runs 3 times; the
+// table shows the fastest run.
+//
+// A second table scores the two plane segmentations (RANSAC, region growing) against labelled truth:
+// the synthetic scanner's per-point labels (class wall, wall 0) and its wall plane, and the NUIST walls
+// (../shared/data/nuist: wall_1.txt merged with its window and door files; the wall's own points are
+// the truth, its plane their vertical least-squares fit). bench_lidar_cgal adds CGAL's shape detection.
 //
 //   taskset -c 0 build/bench/bench_lidar [--quick]     (--quick: 410 k only)
 
 #include "algo/lidar/lidar_pipeline.h"
+#include "algo/lidar/plane_segmentation.h"
 #include "algo/synth/building_spec.h"
 #include "algo/synth/ground_truth.h"
+#include "io/point_cloud_io.h"
+
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <functional>
 #include <map>
 #include <string>
 
@@ -48,10 +61,120 @@ double baselineMs(const PointCloud& c) {
     return ms;
 }
 
+// A scan with one labelled wall: its points and its plane (scan frame).
+struct LabelledScan {
+    std::string name;
+    PointCloud cloud;
+    glm::dvec3 normal{1, 0, 0};
+    double offset = 0;
+    std::vector<std::uint32_t> wallPoints;
+};
+
+LabelledScan synthetic(const std::string& name, std::size_t points, double sigma, synth::OccluderPreset occ) {
+    synth::SynthSettings s;
+    s.scan.targetPoints = points;
+    s.scan.sigma = sigma;
+    s.occluders = occ;
+    synth::SynthOutput out = synth::synthesize(gridBuilding(), s);
+    LabelledScan l;
+    l.name = name;
+    l.cloud = std::move(out.scan.cloud);
+    const auto truth = nlohmann::json::parse(out.truthJson);
+    const auto& w0 = truth["walls"][0];
+    const glm::dvec3 o(w0["origin"][0].get<double>(), w0["origin"][1].get<double>(), w0["origin"][2].get<double>());
+    l.normal = glm::dvec3(w0["normal"][0].get<double>(), w0["normal"][1].get<double>(), w0["normal"][2].get<double>());
+    l.offset = -glm::dot(l.normal, o - l.cloud.origin);
+    const ScalarField* cls = l.cloud.scalar("class");
+    const ScalarField* wall = l.cloud.scalar("wall");
+    for (std::uint32_t i = 0; i < l.cloud.size(); ++i)
+        if (cls && wall && cls->values[i] == 0.0f && wall->values[i] == 0.0f) l.wallPoints.push_back(i);
+    return l;
+}
+
+// NUIST: wall_1.txt plus every window/door file of the façade in one cloud; truth = the wall's points.
+bool nuist(const std::filesystem::path& dir, LabelledScan& l) {
+    if (!std::filesystem::exists(dir / "wall_1.txt")) return false;
+    const PointCloud wall = readPointCloud((dir / "wall_1.txt").string());
+    l.cloud.origin = wall.origin;
+    for (std::uint32_t i = 0; i < wall.size(); ++i) {
+        l.cloud.positions.push_back(wall.positions[i]);
+        l.wallPoints.push_back(i);
+    }
+    for (const auto& e : std::filesystem::directory_iterator(dir)) {
+        const std::string n = e.path().filename().string();
+        if (n.rfind("windows_", 0) != 0 && n.rfind("door_", 0) != 0) continue;
+        const PointCloud o = readPointCloud(e.path().string());
+        for (std::size_t i = 0; i < o.size(); ++i) l.cloud.positions.push_back(glm::vec3(o.world(i) - wall.origin));
+    }
+    // Truth plane: vertical total least squares of the wall points, refit once without > 3 sigma.
+    std::vector<std::uint32_t> use = l.wallPoints;
+    for (int round = 0; round < 2; ++round) {
+        double cx = 0, cy = 0;
+        for (auto i : use) cx += l.cloud.positions[i].x, cy += l.cloud.positions[i].y;
+        cx /= static_cast<double>(use.size());
+        cy /= static_cast<double>(use.size());
+        double a = 0, b = 0, c = 0;
+        for (auto i : use) {
+            const double x = l.cloud.positions[i].x - cx, y = l.cloud.positions[i].y - cy;
+            a += x * x, b += x * y, c += y * y;
+        }
+        const double th = 0.5 * std::atan2(2 * b, a - c);
+        l.normal = glm::dvec3(-std::sin(th), std::cos(th), 0.0);
+        l.offset = -(l.normal.x * cx + l.normal.y * cy);
+        std::vector<double> r;
+        for (auto i : l.wallPoints) r.push_back(std::abs(glm::dot(l.normal, glm::dvec3(l.cloud.positions[i])) + l.offset));
+        std::vector<double> s = r;
+        std::nth_element(s.begin(), s.begin() + static_cast<long>(s.size() / 2), s.end());
+        const double sig = 1.4826 * s[s.size() / 2];
+        use.clear();
+        for (std::size_t k = 0; k < r.size(); ++k)
+            if (r[k] <= 3 * sig) use.push_back(l.wallPoints[k]);
+    }
+    return true;
+}
+
+double msOf(const std::function<void()>& f) {
+    const auto t = std::chrono::steady_clock::now();
+    f();
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+}
+
+const lidar::SegmentationMethod kMethods[] = {lidar::SegmentationMethod::Ransac, lidar::SegmentationMethod::RegionGrowing};
+
 }  // namespace
 
 int main(int argc, char** argv) {
     const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+
+    // ---- plane segmentation quality and speed ----
+    std::printf("Plane segmentation against labelled truth (fastest of 3 runs of detectVerticalPlanes)\n");
+    std::printf("%-22s %9s %-15s | %8s %8s %9s %9s | %9s %5s\n", "scan", "points", "method", "recall", "purity", "normal", "offset",
+                "ms", "segs");
+    std::vector<LabelledScan> scans;
+    scans.push_back(synthetic("synth 150k s=0.05", 150000, 0.05, synth::OccluderPreset::None));
+    scans.push_back(synthetic("synth 410k paper occl", 410000, 0.02, synth::OccluderPreset::Paper));
+    if (!quick) scans.push_back(synthetic("synth 4.7M paper occl", 4700000, 0.02, synth::OccluderPreset::Paper));
+    for (const char* b : {"building_1", "building_2"}) {
+        LabelledScan l;
+        l.name = std::string("NUIST ") + b;
+        if (nuist(std::filesystem::path(FENESTRA_SHARED_DATA) / "nuist" / b / "facade_1", l)) scans.push_back(std::move(l));
+    }
+    for (const LabelledScan& l : scans) {
+        for (lidar::SegmentationMethod m : kMethods) {
+            lidar::PlaneSegmentationParams p;
+            p.method = m;
+            std::vector<lidar::PlaneSegment> segs;
+            double best = 1e300;
+            for (int run = 0; run < 3; ++run) best = std::min(best, msOf([&] { segs = lidar::detectVerticalPlanes(l.cloud, p); }));
+            const lidar::SegmentationScore s = lidar::scoreSegmentation(l.cloud, segs, l.normal, l.offset, l.wallPoints);
+            std::printf("%-22s %9zu %-15s | %7.1f%% %7.1f%% %7.3f d %7.1f mm | %9.1f %5zu\n", l.name.c_str(), l.cloud.size(), lidar::toString(m),
+                        100 * s.assignedShare, 100 * s.purity, s.normalErrorDeg, 1000 * s.offsetError, best, segs.size());
+        }
+    }
+    std::printf("(recall: share of the wall's points in the segment holding most of them; purity: share of that segment's points\n"
+                " that are the wall's; normal: angle to the truth normal; offset: segment plane to the truth plane at the wall's centroid)\n\n");
+
+    // ---- pipeline stages beside Table 2 ----
     struct Case {
         const char* name;
         std::size_t points;
@@ -59,8 +182,9 @@ int main(int argc, char** argv) {
     };
     std::vector<Case> cases{{"410 k", 410000, 0.169, 7.395}};
     if (!quick) cases.push_back({"4.7 M", 4700000, 0.874, 69.05});
-    std::printf("%-6s %9s | %10s %10s %10s %10s %10s %10s | %9s %9s | %11s %11s | %8s %7s\n", "case", "points", "segment", "mapping",
-                "boundary", "horizontal", "vertical", "confidence", "map ms", "split ms", "paper map", "paper split", "baseline", "ratio");
+    std::printf("Pipeline stages, ms (fastest of 3), beside the paper's Table 2\n");
+    std::printf("%-6s %9s %-15s | %8s %8s %9s %7s %7s %7s | %9s %9s | %9s %11s | %8s %7s\n", "case", "points", "segmentation", "segment",
+                "mapping", "boundary", "F(L_H)", "F(L_V)", "conf", "map", "split", "paper map", "paper split", "baseline", "ratio");
     for (const Case& c : cases) {
         synth::SynthSettings s;
         s.scan.targetPoints = c.points;
@@ -68,25 +192,31 @@ int main(int argc, char** argv) {
         s.occluders = synth::OccluderPreset::Paper;
         const synth::SynthOutput out = synth::synthesize(gridBuilding(), s);
         const PointCloud& cloud = out.scan.cloud;
-        std::map<std::string, double> best;
-        double bestTotal = 1e300, base = 1e300;
-        std::size_t floors = 0;
-        for (int run = 0; run < 3; ++run) {
-            base = std::min(base, baselineMs(cloud));
-            const lidar::PipelineResult r = lidar::runFacadeSplit(cloud, out.coarse, lidar::PipelineParams{});
-            floors = r.walls.empty() ? 0 : r.walls[0].grid.floors.size();
-            if (r.ms.at("total") < bestTotal) {
-                bestTotal = r.ms.at("total");
-                best = r.ms;
+        for (lidar::SegmentationMethod m : kMethods) {
+            std::map<std::string, double> best;
+            double bestTotal = 1e300, base = 1e300;
+            std::size_t floors = 0, columns = 0;
+            lidar::PipelineParams prm;
+            prm.segmentation.method = m;
+            for (int run = 0; run < 3; ++run) {
+                base = std::min(base, baselineMs(cloud));
+                const lidar::PipelineResult r = lidar::runFacadeSplit(cloud, out.coarse, prm);
+                floors = r.walls.empty() ? 0 : r.walls[0].grid.floors.size();
+                columns = r.walls.empty() ? 0 : r.walls[0].grid.columnLines.size();
+                if (r.ms.at("total") < bestTotal) {
+                    bestTotal = r.ms.at("total");
+                    best = r.ms;
+                }
             }
+            const double map = best["segmentation"] + best["mapping"];
+            const double split = best["boundary"] + best["horizontal"] + best["vertical"] + best["confidence"];
+            std::printf("%-6s %9zu %-15s | %8.1f %8.1f %9.1f %7.1f %7.1f %7.1f | %9.1f %9.1f | %7.1f s %9.1f s | %5.2f ms %6.0fx\n", c.name,
+                        cloud.size(), lidar::toString(m), best["segmentation"], best["mapping"], best["boundary"], best["horizontal"],
+                        best["vertical"], best["confidence"], map, split, c.paperMapMin * 60, c.paperSplitMin * 60, base,
+                        bestTotal / std::max(base, 1e-9));
+            std::printf("       total %.1f ms (%zu floors, %zu column lines on wall 0); paper %.1f s -> speed-up %.0fx\n", bestTotal, floors, columns,
+                        (c.paperMapMin + c.paperSplitMin) * 60, (c.paperMapMin + c.paperSplitMin) * 60000 / bestTotal);
         }
-        const double map = best["segmentation"] + best["mapping"];
-        const double split = best["boundary"] + best["horizontal"] + best["vertical"] + best["confidence"];
-        std::printf("%-6s %9zu | %10.1f %10.1f %10.1f %10.1f %10.1f %10.1f | %9.1f %9.1f | %9.0f s %9.0f s | %6.2f ms %6.0fx\n", c.name,
-                    cloud.size(), best["segmentation"], best["mapping"], best["boundary"], best["horizontal"], best["vertical"],
-                    best["confidence"], map, split, c.paperMapMin * 60, c.paperSplitMin * 60, base, bestTotal / std::max(base, 1e-9));
-        std::printf("       total %.1f ms (%zu floors on wall 0); paper %.1f s -> speed-up %.0fx\n", bestTotal, floors,
-                    (c.paperMapMin + c.paperSplitMin) * 60, (c.paperMapMin + c.paperSplitMin) * 60000 / bestTotal);
     }
     return 0;
 }

@@ -1,5 +1,6 @@
 // fenestra-cli facade-split --scan S [--mesh M] [--walls K] [--h 2.0] [--w 0.3] [--alpha A]
-//                           [--ground-floor] [--top-floor] [--no-replicate] --json OUT [--project P.fenestra]
+//                           [--segmentation ransac|region-growing] [--ground-floor] [--top-floor]
+//                           [--no-replicate] --json OUT [--project P.fenestra]
 // The LiDAR façade pipeline of Peethambaran & Wang 2017 (Sections 3, 4.1, 4.2): map the scan onto
 // the coarse model (or a box fitted to the scan's dominant wall planes when --mesh is omitted), split
 // each wall into floors and tiles, replicate occluded floors. Writes OUT as one JSON object
@@ -8,6 +9,7 @@
 
 #include "algo/lidar/facade_grid_document.h"
 #include "algo/lidar/lidar_pipeline.h"
+#include "algo/lidar/plane_segmentation.h"
 #include "cli/cli_command.h"
 #include "io/mesh_io.h"
 #include "io/point_cloud_io.h"
@@ -29,6 +31,7 @@ namespace {
 
 struct Options {
     std::string scan, mesh, json, project;
+    std::string segmentation = lidar::toString(lidar::PlaneSegmentationParams{}.method);
     int walls = 1;
     double h = 2.0, w = 0.3, alpha = 0.0;
     bool ground = false, top = false, noReplicate = false;
@@ -40,6 +43,7 @@ int run(const Options& o) {
     if (!o.mesh.empty()) mesh = mergeCoplanarFaces(readMesh(o.mesh));
     lidar::PipelineParams p;
     p.mapping.walls = o.walls;
+    p.segmentation.method = lidar::segmentationMethodFromString(o.segmentation);
     p.split.h = o.h;
     p.split.w = o.w;
     p.split.alpha = o.alpha;
@@ -82,6 +86,8 @@ RunFunction setup(CLI::App& sub) {
     sub.add_option("--h", o->h, "Horizontal splitting window h, metres (Eq. 1)")->check(CLI::PositiveNumber);
     sub.add_option("--w", o->w, "Vertical splitting window w, metres (Eq. 2)")->check(CLI::PositiveNumber);
     sub.add_option("--alpha", o->alpha, "Alpha-shape radius, metres (default: from the point spacing)")->check(CLI::NonNegativeNumber);
+    sub.add_option("--segmentation", o->segmentation, "Plane segmentation: ransac or region-growing (default: the measured better one)")
+        ->check(CLI::IsMember({"ransac", "region-growing"}));
     sub.add_flag("--ground-floor", o->ground, "Model the lowest floor separately");
     sub.add_flag("--top-floor", o->top, "Model the highest floor separately");
     sub.add_flag("--no-replicate", o->noReplicate, "Do not replace occluded floors by the confident one");

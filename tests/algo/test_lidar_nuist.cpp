@@ -13,6 +13,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <string>
 #include <filesystem>
 
 using namespace fenestra;
@@ -94,6 +96,26 @@ TEST(LidarNuist, LinesAgainstLabelledOpenings) {
             yi.push_back({bx.y0, bx.y1});
         }
         const auto tc = gapLines(xi), tf = gapLines(yi);
+        if (const char* dump = getenv("LIDAR_DUMP_DIR")) {  // for looking at the data: points, boundary, F(L_H), openings
+            const std::string base = std::string(dump) + "/" + b;
+            if (FILE* f = std::fopen((base + "_points.txt").c_str(), "w")) {
+                for (const auto& q : w.wall.points) std::fprintf(f, "%.3f %.3f\n", q.x, q.y);
+                std::fclose(f);
+            }
+            if (FILE* f = std::fopen((base + "_boundary.txt").c_str(), "w")) {
+                for (const auto& q : w.grid.boundary) std::fprintf(f, "%.3f %.3f\n", q.x, q.y);
+                std::fclose(f);
+            }
+            if (FILE* f = std::fopen((base + "_F.txt").c_str(), "w")) {
+                for (std::size_t i = 0; i < w.grid.functions.horizontal.size(); ++i)
+                    std::fprintf(f, "%.2f %.3f\n", i * w.grid.functions.step, w.grid.functions.horizontal[i]);
+                std::fclose(f);
+            }
+            if (FILE* f = std::fopen((base + "_boxes.txt").c_str(), "w")) {
+                for (const Box& bx : boxes) std::fprintf(f, "%.3f %.3f %.3f %.3f\n", bx.x0, bx.x1, bx.y0, bx.y1);
+                std::fclose(f);
+            }
+        }
         int mc = 0, mf = 0;
         const double rc = nearestRmsd(w.grid.columnLines, tc, mc), rf = nearestRmsd(w.grid.floorLines, tf, mf);
         std::printf("[ nuist    ] %s: %zu points on the wall, %zu openings labelled; columns: %zu found, %zu truth, %d matched, RMSD %.3f m; "

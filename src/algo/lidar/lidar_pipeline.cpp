@@ -1,5 +1,6 @@
 #include "algo/lidar/lidar_pipeline.h"
 
+#include "algo/lidar/plane_segmentation.h"
 #include "model/error.h"
 
 #include <nlohmann/json.hpp>
@@ -25,6 +26,7 @@ PipelineResult runFacadeSplit(const PointCloud& cloud, const std::optional<Mesh>
     const std::vector<PlaneSegment> segments = detectVerticalPlanes(cloud, seg);
     if (segments.empty()) throw InvalidArgumentError("no vertical wall plane found in the scan");
     r.ms["segmentation"] = msSince(t);
+    r.segmentation = seg.method;
     t = Clock::now();
     Mesh model;
     if (mesh) {
@@ -93,7 +95,7 @@ nlohmann::json pipelineToJson(const PipelineResult& result, const glm::dvec3& wo
     }
     nlohmann::json ms = nlohmann::json::object();
     for (const auto& [k, v] : result.ms) ms[k] = v;
-    return {{"walls", walls}, {"mesh_from_scan", result.meshFromScan}, {"ms", ms}};
+    return {{"walls", walls}, {"mesh_from_scan", result.meshFromScan}, {"segmentation", toString(result.segmentation)}, {"ms", ms}};
 }
 
 }  // namespace fenestra::lidar

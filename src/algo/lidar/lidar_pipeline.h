@@ -32,6 +32,7 @@ struct PipelineResult {
     MappingResult mapping;  // rectified model (+ walls, whose points are also in `walls`)
     std::vector<WallResult> walls;
     bool meshFromScan = false;  // no mesh given: boxFromSegments stood in
+    SegmentationMethod segmentation = SegmentationMethod::Ransac;  // the method that ran
     std::map<std::string, double> ms;  // stage → milliseconds: segmentation, mapping, boundary, horizontal, vertical, confidence, total
 };
 

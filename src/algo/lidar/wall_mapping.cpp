@@ -1,5 +1,7 @@
 #include "algo/lidar/wall_mapping.h"
 
+#include "algo/lidar/plane_segmentation.h"
+
 #include "model/error.h"
 
 #include <Eigen/Dense>
@@ -95,6 +97,7 @@ std::vector<glm::dvec3> faceVertices(const Mesh& m, std::size_t f, const glm::dv
 }  // namespace
 
 std::vector<PlaneSegment> detectVerticalPlanes(const PointCloud& cloud, const PlaneSegmentationParams& prm) {
+    if (prm.method == SegmentationMethod::RegionGrowing) return detectVerticalPlanesRegionGrowing(cloud, prm);
     if (cloud.empty()) throw InvalidArgumentError("plane segmentation: the scan has no points");
     if (!(prm.voxel > 0) || prm.iterations < 1 || prm.maxPlanes < 1 || prm.inlierTolerance < 0)
         throw InvalidArgumentError("plane segmentation: voxel, iterations and plane count must be positive");

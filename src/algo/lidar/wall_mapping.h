@@ -26,19 +26,30 @@ struct PlaneSegment {
     std::vector<std::uint32_t> points;  // indices into the cloud
 };
 
+/// Which plane segmentation detectVerticalPlanes runs (plane_segmentation.h; the default was chosen by
+/// the measurements in docs/lidar_facade_split.md).
+enum class SegmentationMethod { Ransac, RegionGrowing };
+
 struct PlaneSegmentationParams {
-    double voxel = 0.10;             // metres: RANSAC runs on one representative per voxel
+    SegmentationMethod method = SegmentationMethod::Ransac;
+    double voxel = 0.10;             // metres: both methods run on one representative per voxel
     double maxTiltDeg = 10.0;        // a plane counts as vertical when its normal is within this of horizontal
     double inlierTolerance = 0.0;    // metres; 0 = estimated from the residuals (3 × robust sigma, ≥ 0.05)
     int iterations = 400;            // RANSAC hypotheses per plane
     int maxPlanes = 8;               // segments extracted (the k largest are then used)
     std::uint64_t seed = 1;
+    // Region growing only (plane_segmentation.h):
+    double growAngleDeg = 20.0;      // a neighbour joins when its normal is within this of the region's
+    double growDistance = 0.0;       // metres from the region plane; 0 = 1.5 × voxel
+    double growCurvature = 0.2;      // cells with a larger PCA curvature (λmin / Σλ) are not planar
+    double mergeAngleDeg = 3.0;      // regions this parallel and within the band are one plane
 };
 
-/// Sequential RANSAC for vertical planes on a voxel-thinned copy of the cloud (a vertical plane
-/// is fixed by two points, so a hypothesis is two samples), each plane refined by a least-squares
-/// fit of its inliers, then all original points within the inlier band collected. Segments are
-/// returned largest first. Throws InvalidArgumentError for an empty cloud or bad parameters.
+/// Near-vertical plane segments by params.method. Ransac: sequential RANSAC for vertical planes on a
+/// voxel-thinned copy of the cloud (a vertical plane is fixed by two points, so a hypothesis is two
+/// samples), each plane refined by a least-squares fit of its inliers, then all original points within
+/// the inlier band collected. RegionGrowing: detectVerticalPlanesRegionGrowing (plane_segmentation.h).
+/// Segments are returned largest first. Throws InvalidArgumentError for an empty cloud or bad parameters.
 std::vector<PlaneSegment> detectVerticalPlanes(const PointCloud& cloud, const PlaneSegmentationParams& params = {});
 
 /// The 2-D frame of one wall: p = origin + x·u + y·v + depth·normal (scan frame), u horizontal along
