@@ -11,7 +11,9 @@
 //
 // Deviation: a façade whose gaps are really unequal (a wider shop bay) would be forced regular; when
 // the unconstrained solution's gaps differ by more than `maxGapSpread` metres, the equal-spacing
-// constraint of that axis is dropped and only the alignment is kept (reported in the result).
+// constraint of that axis is dropped and only the alignment is kept (reported in the result). Equal
+// tiles with windows of different widths (1.2 m beside 2.0 m) have gaps 0.4 m apart: the paper's
+// constraint would move their centres by ~0.1 m off the truth, so the default is 0.25 m.
 
 #include "algo/lidar/facade_split.h"
 #include "algo/lidar/template_fitting.h"
@@ -23,7 +25,7 @@ namespace fenestra::lidar {
 
 struct RegularisationParams {
     bool equalSpacing = true;    // the constraints of Eq. 8
-    double maxGapSpread = 0.5;   // metres; see above (<= 0: always keep the constraints)
+    double maxGapSpread = 0.25;  // metres; see above (<= 0: always keep the constraints)
 };
 
 struct RegularisationResult {

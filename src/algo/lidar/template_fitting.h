@@ -43,6 +43,13 @@ struct FittingParams {
     /// C_ij = the boundary points of the tile that lie within the opening's box grown by this margin
     /// (metres); the box of C_ij is the opening box of facade_split (percentiles, robust to strays).
     double clusterMargin = 0.15;
+    /// Boundary points are WALL points next to the hole: they lie outside its true edge by between 0
+    /// and one point spacing, half a spacing on average, and so does the cluster's box. Template
+    /// outline and hole box are compared grown outward by this much (metres; each edge moved along
+    /// its outward normal). < 0: half the grid's point spacing (FacadeGrid::spacing); 0: as the
+    /// paper (which then prefers the ×1.1 variant of a 1.2 m window on a 5 cm scan,
+    /// docs/template_fitting.md). Placements are always of the template itself.
+    double boundaryOffset = -1.0;
 };
 
 /// One assigned template.
@@ -74,17 +81,17 @@ struct FitScore {
 /// confident floor's opening in the same column, translated by the difference of the opening
 /// centres (fitted directly when there is none). Tiles without an opening get nothing. Sorted by
 /// (floor, column). Throws InvalidArgumentError for no templates, an invalid template (validate),
-/// λ outside [0, 1], µ, searchBox or searchStep not > 0, or more than 10^6 search positions.
+/// λ outside [0, 1], µ or searchStep not > 0, searchBox < 0, or more than 10^6 search positions.
 std::vector<TemplatePlacement> fitTemplates(const FacadeGrid& grid, const std::vector<CodedPlanarMesh>& templates, const FittingParams& params = {});
 
 // ---- the pieces, exposed for tests and the benchmark ------------------------------------------
 
 /// Eq. 6: Area(t Δ c) / Area(t); t must have a positive area.
 double alignmentError(const Box2& clusterBox, const Box2& templateBox);
-/// Eq. 7 for the hole edges of `mesh` translated by `at`, unnormalised.
+/// Eq. 7 for the hole edges of `mesh` translated by `at`, unnormalised (no boundary offset).
 double edgeFitSum(const CodedPlanarMesh& mesh, glm::dvec2 at, const std::vector<glm::dvec2>& points, double mu);
 /// Eq. 5 for `mesh` at `at` against a cluster (points and box), normalised as params say; `spacing`
-/// is the point spacing (for EdgeFitNorm::Perimeter).
+/// is the point spacing (for EdgeFitNorm::Perimeter and a negative boundaryOffset).
 FitScore fitScore(const CodedPlanarMesh& mesh, glm::dvec2 at, const std::vector<glm::dvec2>& points, const Box2& clusterBox,
                   double spacing, const FittingParams& params);
 /// The best placement of each template for one cluster, and the winner: search as in the header

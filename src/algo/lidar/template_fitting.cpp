@@ -1,0 +1,319 @@
+#include "algo/lidar/template_fitting.h"
+
+#include "model/error.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+#include <string>
+#include <utility>
+
+namespace fenestra::lidar {
+
+const char* toString(EdgeFitNorm n) {
+    switch (n) {
+        case EdgeFitNorm::Paper: return "paper";
+        case EdgeFitNorm::PerPoint: return "per-point";
+        case EdgeFitNorm::Perimeter: return "perimeter";
+    }
+    return "?";
+}
+
+namespace {
+
+struct Segment {
+    glm::dvec2 a, b;
+};
+
+// The edges fitted against points: those of the hole faces (every face when there is none, as
+// holeBounds falls back to bounds). An edge shared by two hole faces (a pane split in two) counts once.
+std::vector<Segment> holeEdges(const CodedPlanarMesh& mesh) {
+    bool anyHole = false;
+    for (std::size_t f = 0; f < mesh.faces.size(); ++f) anyHole = anyHole || mesh.isHoleFace(f);
+    std::set<std::pair<int, int>> seen;
+    std::vector<Segment> out;
+    for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+        if (anyHole && !mesh.isHoleFace(f)) continue;
+        const auto& vs = mesh.faces[f].vertices;
+        for (std::size_t i = 0; i < vs.size(); ++i) {
+            const int a = vs[i], b = vs[(i + 1) % vs.size()];
+            if (!seen.insert({std::min(a, b), std::max(a, b)}).second) continue;
+            const Vec2 pa = mesh.vertices[static_cast<std::size_t>(a)], pb = mesh.vertices[static_cast<std::size_t>(b)];
+            out.push_back({{pa.x, pa.y}, {pb.x, pb.y}});
+        }
+    }
+    return out;
+}
+
+double pointSegmentDistance(glm::dvec2 p, glm::dvec2 a, glm::dvec2 b) {
+    const glm::dvec2 ab = b - a;
+    const double len2 = glm::dot(ab, ab);
+    const double t = len2 > 0.0 ? std::clamp(glm::dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
+    return glm::length(p - (a + t * ab));
+}
+
+Box2 toBox(const CodedPlanarMesh::Bounds& b, glm::dvec2 at) { return {b.x0 + at.x, b.y0 + at.y, b.x1 + at.x, b.y1 + at.y}; }
+
+double perimeter(const std::vector<Segment>& edges) {
+    double s = 0.0;
+    for (const Segment& e : edges) s += glm::length(e.b - e.a);
+    return s;
+}
+
+// Everything about a template the search evaluates many times.
+struct Prepared {
+    std::vector<Segment> edges;     // hole edges, moved outward by the boundary offset
+    CodedPlanarMesh::Bounds hole;   // hole box, grown by the boundary offset
+    double perimeter = 0.0;
+};
+
+// Each edge moves by `delta` along its outward normal (faces are counter-clockwise, so the outward
+// normal of a→b is (dy, −dx)). The corners are not re-joined: a gap of about delta at a convex
+// corner loses nothing measurable, and edges shared by two hole faces are rare in templates.
+std::vector<Segment> offsetEdges(std::vector<Segment> edges, double delta) {
+    if (delta == 0.0) return edges;
+    for (Segment& e : edges) {
+        const glm::dvec2 d = e.b - e.a;
+        const double len = glm::length(d);
+        if (len <= 0.0) continue;
+        const glm::dvec2 n{d.y / len, -d.x / len};
+        e.a += delta * n;
+        e.b += delta * n;
+    }
+    return edges;
+}
+
+double edgeFitSumPrepared(const Prepared& t, glm::dvec2 at, const std::vector<glm::dvec2>& points, double mu) {
+    double s = 0.0;
+    for (const glm::dvec2& p0 : points) {
+        const glm::dvec2 p = p0 - at;  // template coordinates
+        // Cheap reject: farther than µ from the hole box cannot be within µ of its edges (they lie in it).
+        if (p.x < t.hole.x0 - mu || p.x > t.hole.x1 + mu || p.y < t.hole.y0 - mu || p.y > t.hole.y1 + mu) continue;
+        for (const Segment& e : t.edges) {
+            const double d = pointSegmentDistance(p, e.a, e.b);
+            if (d < mu) s += 1.0 - d / mu;
+        }
+    }
+    return s;
+}
+
+FitScore scorePrepared(const Prepared& t, glm::dvec2 at, const std::vector<glm::dvec2>& points, const Box2& clusterBox, double spacing,
+                       const FittingParams& p) {
+    FitScore f;
+    f.alignmentError = alignmentError(clusterBox, toBox(t.hole, at));
+    const double sum = edgeFitSumPrepared(t, at, points, p.mu);
+    switch (p.edgeFit) {
+        case EdgeFitNorm::Paper: f.edgeFit = sum; break;
+        case EdgeFitNorm::PerPoint: f.edgeFit = points.empty() ? 0.0 : sum / static_cast<double>(points.size()); break;
+        case EdgeFitNorm::Perimeter: f.edgeFit = sum / std::max(1.0, t.perimeter / std::max(spacing, 1e-3)); break;
+    }
+    f.score = p.lambda * f.alignmentError - (1.0 - p.lambda) * f.edgeFit;
+    return f;
+}
+
+void checkParams(const FittingParams& p) {
+    if (!(p.lambda >= 0.0 && p.lambda <= 1.0)) throw InvalidArgumentError("template fitting: lambda must be in [0, 1]");
+    if (!(p.mu > 0.0) || !std::isfinite(p.mu)) throw InvalidArgumentError("template fitting: mu must be > 0 metres");
+    if (!(p.searchBox >= 0.0) || !std::isfinite(p.searchBox)) throw InvalidArgumentError("template fitting: searchBox must be >= 0 metres");
+    if (!(p.searchStep > 0.0) || !std::isfinite(p.searchStep)) throw InvalidArgumentError("template fitting: searchStep must be > 0 metres");
+    const double n = std::floor(p.searchBox / p.searchStep + 1e-9) + 1.0;
+    if (n * n > 1e6) throw InvalidArgumentError("template fitting: more than 10^6 search positions (searchBox / searchStep too large)");
+    if (!std::isfinite(p.boundaryOffset)) throw InvalidArgumentError("template fitting: boundaryOffset must be finite");
+    if (!(p.clusterMargin >= 0.0)) throw InvalidArgumentError("template fitting: clusterMargin must be >= 0 metres");
+}
+
+double boundaryOffsetFor(const FittingParams& p, double spacing) { return p.boundaryOffset < 0.0 ? 0.5 * spacing : p.boundaryOffset; }
+
+std::vector<Prepared> prepare(const std::vector<CodedPlanarMesh>& templates, double delta) {
+    if (templates.empty()) throw InvalidArgumentError("template fitting: no templates");
+    std::vector<Prepared> out;
+    for (std::size_t i = 0; i < templates.size(); ++i) {
+        validate(templates[i], "template " + std::to_string(i) + " (" + templates[i].name + ")");
+        Prepared p;
+        const std::vector<Segment> raw = holeEdges(templates[i]);
+        p.perimeter = perimeter(raw);
+        p.edges = offsetEdges(raw, delta);
+        p.hole = templates[i].holeBounds();
+        p.hole.x0 -= delta;
+        p.hole.y0 -= delta;
+        p.hole.x1 += delta;
+        p.hole.y1 += delta;
+        out.push_back(std::move(p));
+    }
+    return out;
+}
+
+ClusterFit fitPrepared(const std::vector<Prepared>& ts, const std::vector<glm::dvec2>& points, const Box2& box, double spacing,
+                       const FittingParams& p) {
+    ClusterFit r;
+    const glm::dvec2 cc{0.5 * (box.x0 + box.x1), 0.5 * (box.y0 + box.y1)};
+    const int half = static_cast<int>(std::floor(0.5 * p.searchBox / p.searchStep + 1e-9));
+    double bestScore = std::numeric_limits<double>::infinity();
+    for (std::size_t m = 0; m < ts.size(); ++m) {
+        const Prepared& t = ts[m];
+        const glm::dvec2 origin0 = cc - glm::dvec2{0.5 * (t.hole.x0 + t.hole.x1), 0.5 * (t.hole.y0 + t.hole.y1)};
+        FitScore best;
+        best.score = std::numeric_limits<double>::infinity();
+        glm::dvec2 bestAt = origin0;
+        int bestRing = std::numeric_limits<int>::max();
+        for (int iy = -half; iy <= half; ++iy)
+            for (int ix = -half; ix <= half; ++ix) {
+                const glm::dvec2 at = origin0 + p.searchStep * glm::dvec2{ix, iy};
+                const FitScore f = scorePrepared(t, at, points, box, spacing, p);
+                // Ties (a flat score, e.g. no points near any edge) go to the position nearest C_c.
+                const int ring = std::max(std::abs(ix), std::abs(iy));
+                if (f.score < best.score - 1e-12 || (std::abs(f.score - best.score) <= 1e-12 && ring < bestRing)) {
+                    best = f;
+                    bestAt = at;
+                    bestRing = ring;
+                }
+            }
+        r.at.push_back(bestAt);
+        r.score.push_back(best);
+        if (best.score < bestScore) {
+            bestScore = best.score;
+            r.best = static_cast<int>(m);
+        }
+    }
+    return r;
+}
+
+int tileOf(const FloorRow& f, double x) {
+    return static_cast<int>(std::upper_bound(f.columnLines.begin(), f.columnLines.end(), x) - f.columnLines.begin());
+}
+
+Box2 boxOf(const Opening2D& o) { return {o.x0, o.y0, o.x1, o.y1}; }
+
+}  // namespace
+
+double alignmentError(const Box2& c, const Box2& t) {
+    const double at = t.area();
+    if (!(at > 0.0)) throw InvalidArgumentError("template fitting: the template's hole box has no area");
+    const Box2 i{std::max(c.x0, t.x0), std::max(c.y0, t.y0), std::min(c.x1, t.x1), std::min(c.y1, t.y1)};
+    const double sym = at + c.area() - 2.0 * i.area();
+    return sym / at;
+}
+
+double edgeFitSum(const CodedPlanarMesh& mesh, glm::dvec2 at, const std::vector<glm::dvec2>& points, double mu) {
+    Prepared t;
+    t.edges = holeEdges(mesh);
+    t.hole = mesh.holeBounds();
+    return edgeFitSumPrepared(t, at, points, mu);
+}
+
+FitScore fitScore(const CodedPlanarMesh& mesh, glm::dvec2 at, const std::vector<glm::dvec2>& points, const Box2& clusterBox, double spacing,
+                  const FittingParams& params) {
+    checkParams(params);
+    const std::vector<Prepared> t = prepare({mesh}, boundaryOffsetFor(params, spacing));
+    return scorePrepared(t[0], at, points, clusterBox, spacing, params);
+}
+
+ClusterFit fitCluster(const std::vector<CodedPlanarMesh>& templates, const std::vector<glm::dvec2>& points, const Box2& clusterBox, double spacing,
+                      const FittingParams& params) {
+    checkParams(params);
+    return fitPrepared(prepare(templates, boundaryOffsetFor(params, spacing)), points, clusterBox, spacing, params);
+}
+
+std::vector<glm::dvec2> clusterPoints(const FacadeGrid& grid, const Opening2D& o, double margin) {
+    std::vector<glm::dvec2> out;
+    for (const glm::dvec2& p : grid.boundary)
+        if (p.x >= o.x0 - margin && p.x <= o.x1 + margin && p.y >= o.y0 - margin && p.y <= o.y1 + margin) out.push_back(p);
+    return out;
+}
+
+std::vector<TemplatePlacement> fitTemplates(const FacadeGrid& grid, const std::vector<CodedPlanarMesh>& templates, const FittingParams& params) {
+    checkParams(params);
+    const double spacing = grid.spacing > 0.0 ? grid.spacing : 0.05;
+    const std::vector<Prepared> ts = prepare(templates, boundaryOffsetFor(params, spacing));
+
+    struct Pending {
+        int floor, column;
+        const Opening2D* opening;
+    };
+    std::vector<TemplatePlacement> out;
+    std::vector<Pending> replicated;
+    // The confident floor's fits by column, for the replicated openings.
+    std::vector<std::pair<int, std::pair<TemplatePlacement, Opening2D>>> confident;
+
+    auto fitOne = [&](int fi, int column, const Opening2D& o) {
+        const std::vector<glm::dvec2> pts = clusterPoints(grid, o, params.clusterMargin);
+        const ClusterFit fit = fitPrepared(ts, pts, boxOf(o), spacing, params);
+        TemplatePlacement tp;
+        tp.floor = fi;
+        tp.column = column;
+        tp.templateIndex = fit.best;
+        tp.x = fit.at[static_cast<std::size_t>(fit.best)].x;
+        tp.y = fit.at[static_cast<std::size_t>(fit.best)].y;
+        const FitScore& s = fit.score[static_cast<std::size_t>(fit.best)];
+        tp.score = s.score;
+        tp.alignmentError = s.alignmentError;
+        tp.edgeFit = s.edgeFit;
+        return tp;
+    };
+
+    for (int fi = 0; fi < static_cast<int>(grid.floors.size()); ++fi) {
+        const FloorRow& f = grid.floors[static_cast<std::size_t>(fi)];
+        for (const Opening2D& o : f.openings) {
+            const int column = tileOf(f, 0.5 * (o.x0 + o.x1));
+            if (o.replicated) {
+                replicated.push_back({fi, column, &o});
+                continue;
+            }
+            TemplatePlacement tp = fitOne(fi, column, o);
+            if (fi == grid.confidentFloor) confident.push_back({column, {tp, o}});
+            out.push_back(tp);
+        }
+    }
+    for (const Pending& r : replicated) {
+        const auto it = std::find_if(confident.begin(), confident.end(), [&](const auto& c) { return c.first == r.column; });
+        TemplatePlacement tp;
+        if (it == confident.end()) {
+            tp = fitOne(r.floor, r.column, *r.opening);  // nothing to copy: fit what the split replicated
+        } else {
+            tp = it->second.first;
+            const Opening2D& co = it->second.second;
+            tp.floor = r.floor;
+            tp.column = r.column;
+            tp.x += 0.5 * (r.opening->x0 + r.opening->x1) - 0.5 * (co.x0 + co.x1);
+            tp.y += 0.5 * (r.opening->y0 + r.opening->y1) - 0.5 * (co.y0 + co.y1);
+        }
+        tp.replicated = true;
+        out.push_back(tp);
+    }
+    std::sort(out.begin(), out.end(), [](const TemplatePlacement& a, const TemplatePlacement& b) {
+        return a.floor != b.floor ? a.floor < b.floor : a.column != b.column ? a.column < b.column : a.x < b.x;
+    });
+    return out;
+}
+
+double distanceToHoleOutline(const CodedPlanarMesh& mesh, glm::dvec2 at, glm::dvec2 p) {
+    double d = std::numeric_limits<double>::infinity();
+    for (const Segment& e : holeEdges(mesh)) d = std::min(d, pointSegmentDistance(p - at, e.a, e.b));
+    return d;
+}
+
+double averageFittingRmse(const std::vector<TemplatePlacement>& placements, const std::vector<CodedPlanarMesh>& templates,
+                          const std::vector<std::vector<glm::dvec2>>& clusters) {
+    if (clusters.size() != placements.size()) throw InvalidArgumentError("averageFittingRmse: one cluster per placement expected");
+    double sum = 0.0;
+    int n = 0;
+    for (std::size_t i = 0; i < placements.size(); ++i) {
+        const TemplatePlacement& tp = placements[i];
+        if (clusters[i].empty()) continue;
+        if (tp.templateIndex < 0 || static_cast<std::size_t>(tp.templateIndex) >= templates.size())
+            throw InvalidArgumentError("averageFittingRmse: placement " + std::to_string(i) + " refers to a missing template");
+        const std::vector<Segment> edges = holeEdges(templates[static_cast<std::size_t>(tp.templateIndex)]);
+        double s2 = 0.0;
+        for (const glm::dvec2& s : clusters[i]) {
+            double d = std::numeric_limits<double>::infinity();
+            for (const Segment& e : edges) d = std::min(d, pointSegmentDistance(s - glm::dvec2{tp.x, tp.y}, e.a, e.b));
+            s2 += d * d;
+        }
+        sum += std::sqrt(s2 / static_cast<double>(clusters[i].size()));
+        ++n;
+    }
+    return n ? sum / n : 0.0;
+}
+
+}  // namespace fenestra::lidar
