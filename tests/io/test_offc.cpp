@@ -6,6 +6,7 @@
 #include "io_test_util.h"
 #include "model/error.h"
 
+#include <map>
 #include <random>
 
 using namespace fenestra;
@@ -150,5 +151,41 @@ TEST(Offc, DamagedFilesOnlyThrowFenestraErrors) {
         const int flips = 1 + static_cast<int>(rng() % 6);
         for (int k = 0; k < flips; ++k) s[rng() % s.size()] = static_cast<char>(rng() & 0xFF);
         tryRead(s);
+    }
+}
+
+TEST(OffcBundled, EveryTemplateLoadsAndValidates) {
+    const std::filesystem::path dir = std::filesystem::path(FENESTRA_SOURCE_DIR) / "assets" / "templates";
+    std::map<std::string, CodedPlanarMesh> all;
+    for (const auto& e : std::filesystem::directory_iterator(dir))
+        if (isCodedMeshFile(e.path().string())) {
+            const CodedPlanarMesh m = readCodedMesh(e.path().string());
+            EXPECT_NO_THROW(validate(m, e.path().string()));
+            EXPECT_EQ(m.bounds().x0, 0.0) << m.name;  // the paper's convention: a corner at the origin
+            EXPECT_EQ(m.bounds().y0, 0.0) << m.name;
+            all[m.name] = m;
+        }
+    ASSERT_EQ(all.size(), 13u);
+    // Table 1, spot checks.
+    EXPECT_EQ(all["fig15_T1"].bounds(), (CodedPlanarMesh::Bounds{0, 0, 1.3, 2.3}));
+    EXPECT_EQ(formatFaceCodes(all["fig15_T2"].faces[0].codes), "{-(1/0)$}");
+    EXPECT_EQ(all["fig16_T4"].bounds(), (CodedPlanarMesh::Bounds{0, 0, 8.6, 6.2}));
+    EXPECT_EQ(formatFaceCodes(all["fig16_T4"].faces[0].codes), "{-(2/0)$}");
+    for (int i = 1; i <= 7; ++i) EXPECT_EQ(all.count("fig16_T" + std::to_string(i)), 1u);
+    const CodedPlanarMesh& t17 = all["fig17_T1"];
+    ASSERT_EQ(t17.faces.size(), 2u);
+    EXPECT_TRUE(t17.isHoleFace(0));
+    EXPECT_FALSE(t17.isHoleFace(1));
+    EXPECT_EQ(formatFaceCodes(t17.faces[1].codes), "{+(0.4/0)#}");  // README: '#', not Table 1's '$'
+    EXPECT_EQ(t17.holeBounds(), (CodedPlanarMesh::Bounds{0, 0, 5.3, 4.0}));
+    EXPECT_EQ(formatFaceCodes(all["fig10_balcony"].faces[1].codes), "{+(0.5/0)#}{-(0.5/0.05)d}{-(0.1/0)$}");
+    EXPECT_EQ(all["fig10_balcony"].holeBounds(), (CodedPlanarMesh::Bounds{0.4, 1.2, 1.6, 2.6}));
+    EXPECT_EQ(all["arch_door"].faces[0].vertices.size(), 15u);
+    EXPECT_NEAR(all["arch_door"].bounds().y1, 2.7, 1e-9);
+    // Written back, every template reads back equal.
+    TempDir tmp;
+    for (const auto& [name, m] : all) {
+        writeCodedMesh(tmp.file(name + ".offc"), m);
+        EXPECT_EQ(readCodedMesh(tmp.file(name + ".offc")), m) << name;
     }
 }
