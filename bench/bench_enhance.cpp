@@ -102,8 +102,10 @@ void runCase(const synth::BuildingSpec& spec, std::size_t points, synth::Occlude
             ++placed;
             right += e.templateName == "window";
         }
-    for (int w = 0; w < 4; ++w) truth += static_cast<std::size_t>(spec.walls[w].grid.columns) * spec.floorHeights.size();
-    std::printf("\n%s: %zu points (scan generated in %.1f s, not timed), %zu wall(s) mapped, %zu of %zu windows placed, %zu with the true template\n",
+    // The scanner drives along the front (wall 0); with crossed profilers it also sees the two side
+    // walls (1 and 3): those are the walls mapped, the back wall (2) is never scanned.
+    for (int w : {0, 1, 3}) truth += static_cast<std::size_t>(spec.walls[w].grid.columns) * spec.floorHeights.size();
+    std::printf("\n%s: %zu points (scan generated in %.1f s, not timed), %zu wall(s) mapped, %zu of %zu windows of the scanned walls placed, %zu with the true template\n",
                 spec.name.c_str(), out.scan.cloud.size(), scanS, r.split.walls.size(), placed, truth, right);
     std::printf("  sculpt: %zu boxes, %s; mesh %s\n", r.sculpted.stats.boxCount, r.sculpted.stats.path.c_str(), r.check.summary().c_str());
     std::printf("  %-8s %12s %14s %12s\n", "stage", "ours (s)", "paper (min)", "paper/ours");
