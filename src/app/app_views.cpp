@@ -3,6 +3,7 @@
 #include "app/facade_view.h"
 #include "app/preview_view.h"
 #include "app/scan_view.h"
+#include "app/sculpt_view.h"
 #include "app/view.h"
 
 namespace fenestra {
@@ -12,6 +13,7 @@ void registerStudioViews(StudioExtensions& ext) {
     ext.views.push_back([](Studio& s) { return std::make_unique<PreviewView>(s); });
     // Further views (the scan viewer of issue 4) register here, one line each.
     registerScanViewer(ext);  // scan view, its panel, opener for clouds and meshes (app/scan_view.h)
+    registerTemplateStudio(ext);  // sculpt view, Templates tab, .offc opener (app/sculpt_view.h)
 }
 
 }  // namespace fenestra

@@ -10,6 +10,7 @@
 // --screenshot, tests and benchmarks.
 
 #include "algo/algo_actions.h"
+#include "app/template_studio.h"
 #include "app/view.h"
 #include "render/engine.h"
 
@@ -67,6 +68,9 @@ public:
     const Session& session() const { return m_session; }
     const ActionRegistry& actions() const { return m_actions; }
     std::shared_ptr<ImageCache> images() const { return m_images; }
+    /// Templates, sculpt preview and background jobs of issue 6 (app/template_studio.h).
+    TemplateStudio& templateStudio() { return m_templateStudio; }
+    const TemplateStudio& templateStudio() const { return m_templateStudio; }
 
     /// Runs a registry action; an error is logged (and shown in the status bar), never thrown.
     /// Returns whether it succeeded.
@@ -210,6 +214,10 @@ private:
     std::string m_groupName;
     std::string m_renameBuffer;
     GroupId m_renaming = kNoGroup;
+
+    // Last member: built after m_actions (it registers its actions there), destroyed first, while
+    // the GL context still exists (it owns the template editor's preview target).
+    TemplateStudio m_templateStudio{m_actions, *this};
 
     friend class StudioTestAccess;
 };

@@ -54,11 +54,13 @@ constexpr ImGuiWindowFlags kFixed = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_N
 
 void Studio::buildUi() {
     const StudioLayout l = layout();
+    m_templateStudio.frame();  // collects a finished background job (issue 6)
     menuBar();
     toolbarWindow(l);
     leftPanels(l);
     rightPanels(l);
     statusBar(l);
+    m_templateStudio.drawUi();  // template library/editor windows, façade overlay, sculpt depth bar
     if (m_helpOpen) helpWindow();
     if (m_paletteOpen) paletteWindow();
     popups();
@@ -110,6 +112,10 @@ void Studio::menuBar() {
         for (const char* t : {"tool-select", "tool-split-h", "tool-split-v", "tool-remove-line", "tool-polygon", "tool-rectify"}) item(t);
         ImGui::Separator();
         item("autosplit");
+        ImGui::EndMenu();
+    }
+    if (ImGui::BeginMenu("Templates")) {
+        m_templateStudio.menuItems();
         ImGui::EndMenu();
     }
     if (ImGui::BeginMenu("View")) {
@@ -400,6 +406,7 @@ void Studio::rightPanels(const StudioLayout& l) {
 void Studio::statusBar(const StudioLayout& l) {
     placeWindow(l.status);
     ImGui::Begin("##status", nullptr, kFixed | ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar);
+    m_templateStudio.statusBarItems();  // progress bar + Cancel while a background job runs
     ImGui::TextUnformatted(statusLine().c_str());
     ImGui::SameLine();
     ImGui::TextDisabled("| %s | %s", toolName(m_tool), m_status.c_str());
