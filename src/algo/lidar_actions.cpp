@@ -18,14 +18,11 @@ const ScanLayer& findLayer(const Document& doc, const ActionArgs& a, const char*
     throw InvalidStateError(cloud ? "no point-cloud layer in the document: open a scan first" : "no mesh layer");
 }
 
-// The layer's points without the hidden and deleted ones (what the user sees is what is split).
+// The layer's points without the hidden and deleted ones, moved by the layer's registration
+// (scan-icp, scan-nudge): what the user sees is what is split.
 std::shared_ptr<const PointCloud> visibleCloud(const ScanLayer& l) {
-    if (l.pointStates.empty()) return l.cloud;
-    auto c = std::make_shared<PointCloud>();
-    c->origin = l.cloud->origin;
-    for (std::size_t i = 0; i < l.cloud->size(); ++i)
-        if (l.pointVisible(i)) c->positions.push_back(l.cloud->positions[i]);
-    return c;
+    if (l.pointStates.empty() && !l.hasTransform()) return l.cloud;
+    return std::make_shared<PointCloud>(transformedPoints(l, true));
 }
 
 SplitParams splitParams(const ActionArgs& a, SplitParams p = {}) {
@@ -56,7 +53,7 @@ void registerLidarActions(ActionRegistry& r) {
                if (a.stringOr("mesh", "") != "none") {
                    bool any = false;
                    for (const ScanLayer& l : doc.scans().all()) any = any || l.isMesh();
-                   if (any || a.has("mesh")) mesh = *findLayer(doc, a, "mesh", false).mesh;
+                   if (any || a.has("mesh")) mesh = transformedMesh(findLayer(doc, a, "mesh", false));
                }
                PipelineParams p;
                p.mapping.walls = a.integerOr("walls", 1);

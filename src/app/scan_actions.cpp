@@ -1,12 +1,18 @@
 #include "app/scan_actions.h"
 
 #include "model/commands/point_commands.h"
+#include "model/commands/scan_transform.h"
 #include "model/error.h"
 #include "io/file_format.h"
 #include "io/mesh_io.h"
 #include "io/point_cloud_io.h"
+#include "algo/lidar/wall_mapping.h"
 #include "algo/scan_tools.h"
+#include "render/embree_picking.h"
 
+#include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <sstream>
@@ -61,6 +67,32 @@ bool isScanExtension(const std::string& extension) {
 
 namespace {
 
+std::function<void(const std::string&)>& logSink() {
+    static std::function<void(const std::string&)> sink;
+    return sink;
+}
+
+// Closest point of triangle abc to p (Ericson, Real-Time Collision Detection 5.1.5).
+glm::dvec3 closestOnTriangle(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
+    const glm::dvec3 ab = b - a, ac = c - a, ap = p - a;
+    const double d1 = glm::dot(ab, ap), d2 = glm::dot(ac, ap);
+    if (d1 <= 0 && d2 <= 0) return a;
+    const glm::dvec3 bp = p - b;
+    const double d3 = glm::dot(ab, bp), d4 = glm::dot(ac, bp);
+    if (d3 >= 0 && d4 <= d3) return b;
+    const double vc = d1 * d4 - d3 * d2;
+    if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + ab * (d1 / (d1 - d3));
+    const glm::dvec3 cp = p - c;
+    const double d5 = glm::dot(ab, cp), d6 = glm::dot(ac, cp);
+    if (d6 >= 0 && d5 <= d6) return c;
+    const double vb = d5 * d2 - d1 * d6;
+    if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + ac * (d2 / (d2 - d6));
+    const double va = d3 * d6 - d5 * d4;
+    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+    const double denom = 1.0 / (va + vb + vc);
+    return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
 glm::dvec3 vec3Arg(const ActionArgs& a, const std::string& key) {
     const std::vector<double> v = a.numbers(key);
     if (v.size() != 3) throw InvalidArgumentError(key + " needs three numbers X,Y,Z");
@@ -75,6 +107,101 @@ bool hasCloud(const Session& s) {
     for (const auto& l : s.document().scans().all())
         if (l.isCloud()) return true;
     return false;
+}
+
+}  // namespace
+
+ScanLayerId registrationLayer(const Session& s, const ActionArgs& args) {
+    if (!args.has("scan")) return targetCloudLayer(s, args);
+    const std::string key = args.string("scan");
+    for (const ScanLayer& l : s.document().scans().all())
+        if (l.isCloud() && (l.name == key || std::to_string(l.id) == key)) return l.id;
+    throw InvalidArgumentError("scan=" + key + ": no point-cloud layer with this name or id");
+}
+
+ScanToMeshFit scanToMeshFit(const PointCloud& cloud, const Mesh& mesh, double maxDistance, std::size_t maxPoints) {
+    if (cloud.empty() || mesh.empty()) throw InvalidArgumentError("scan-to-model distance needs a non-empty scan and model");
+    const glm::dvec3 shift = mesh.origin - cloud.origin;
+    std::vector<glm::dvec3> tri;  // flattened triangles in the cloud's frame
+    for (const auto& face : mesh.faces) {
+        std::vector<glm::dvec3> poly;
+        for (std::uint32_t v : face)
+            if (v < mesh.vertices.size()) poly.push_back(mesh.vertices[v] + shift);
+        if (poly.size() < 3 || poly.size() != face.size()) continue;
+        for (std::uint32_t t : render::triangulatePolygon(poly)) tri.push_back(poly[t]);
+    }
+    if (tri.empty()) throw InvalidArgumentError("scan-to-model distance: the model has no proper face");
+    ScanToMeshFit fit;
+    const std::size_t stride = std::max<std::size_t>(1, cloud.size() / std::max<std::size_t>(1, maxPoints));
+    double sum = 0.0;
+    for (std::size_t i = 0; i < cloud.size(); i += stride) {
+        const glm::dvec3 p(cloud.positions[i]);
+        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+        ++fit.samples;
+        double best = maxDistance * maxDistance;
+        bool any = false;
+        for (std::size_t t = 0; t + 2 < tri.size(); t += 3) {
+            const glm::dvec3 q = closestOnTriangle(p, tri[t], tri[t + 1], tri[t + 2]);
+            const double d2 = glm::dot(p - q, p - q);
+            if (d2 < best) best = d2, any = true;
+        }
+        if (!any) continue;
+        sum += best;
+        ++fit.inliers;
+    }
+    fit.rms = fit.inliers ? std::sqrt(sum / static_cast<double>(fit.inliers)) : 0.0;
+    return fit;
+}
+
+void setScanActionLog(std::function<void(const std::string&)> sink) { logSink() = std::move(sink); }
+const std::function<void(const std::string&)>& scanActionLog() { return logSink(); }
+
+namespace {
+
+void report(const std::string& line) {
+    if (logSink()) logSink()(line);
+    else std::fprintf(stderr, "fenestra: %s\n", line.c_str());
+}
+
+const ScanLayer& meshLayerFor(const Session& s, const ActionArgs& a) {
+    const ScanLayer* found = nullptr;
+    for (const ScanLayer& l : s.document().scans().all())
+        if (l.isMesh() && (!a.has("mesh") || l.name == a.string("mesh") || std::to_string(l.id) == a.string("mesh"))) found = &l;
+    if (found) return *found;
+    if (a.has("mesh")) throw InvalidArgumentError("mesh=" + a.string("mesh") + ": no mesh layer with this name or id");
+    throw InvalidStateError("scan-icp needs a mesh layer (open-mesh PATH)");
+}
+
+// Centre of the layer's bounding box as registered now (the pivot of a yaw nudge).
+glm::dvec3 layerCentre(const ScanLayer& l) {
+    glm::dvec3 lo(1e300), hi(-1e300);
+    const std::size_t step = std::max<std::size_t>(1, l.pointCount() / 100000);
+    for (std::size_t i = 0; i < l.pointCount(); i += step) {
+        const glm::dvec3 p(l.cloud->positions[i]);
+        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+    }
+    const glm::dvec3 c = lo.x <= hi.x ? l.cloud->origin + 0.5 * (lo + hi) : l.cloud->origin;
+    return glm::dvec3(l.transform * glm::dvec4(c, 1.0));
+}
+
+std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 0) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, f, a, b, c, d);
+    return buf;
+}
+
+// scan-crop's box is in document world coordinates: a registered layer is tested as it is shown.
+std::vector<std::uint32_t> pointsInWorldBox(const ScanLayer& l, const glm::dvec3& lo, const glm::dvec3& hi) {
+    if (!l.hasTransform()) return pointsInBox(l, lo, hi);
+    std::vector<std::uint32_t> out;
+    for (std::size_t i = 0; i < l.pointCount(); ++i) {
+        if (!l.pointVisible(i)) continue;
+        const glm::dvec3 p = l.transformedWorld(i);
+        if (p.x >= lo.x && p.y >= lo.y && p.z >= lo.z && p.x <= hi.x && p.y <= hi.y && p.z <= hi.z) out.push_back(static_cast<std::uint32_t>(i));
+    }
+    return out;
 }
 
 }  // namespace
@@ -136,7 +263,7 @@ void registerScanActions(ActionRegistry& r) {
                const std::string mode = a.stringOr("mode", "keep");
                if (mode != "keep" && mode != "delete") throw InvalidArgumentError("mode must be keep or delete, not '" + mode + "'");
                const ScanLayer& l = s.document().scans().get(id);
-               std::vector<std::uint32_t> inside = pointsInBox(l, lo, hi);
+               std::vector<std::uint32_t> inside = pointsInWorldBox(l, lo, hi);
                if (mode == "delete") {
                    s.undoStack().push(std::make_unique<SetPointStates>(id, std::move(inside), PointStateChange{kPointDeleted, kPointSelected}, "Crop: delete inside box"));
                    return;
@@ -147,6 +274,59 @@ void registerScanActions(ActionRegistry& r) {
                for (std::size_t i = 0; i < l.pointCount(); ++i)
                    if (!in[i] && l.pointVisible(i)) outside.push_back(static_cast<std::uint32_t>(i));
                s.undoStack().push(std::make_unique<SetPointStates>(id, std::move(outside), PointStateChange{kPointHidden, kPointSelected}, "Crop: keep box"));
+           }});
+    r.add({"scan-icp", "Register scan to model (ICP)", "scan-icp [scan=NAME|ID] [mesh=NAME|ID] [iterations=20] [max-distance=1]",
+           "Point-to-plane ICP (yaw + translation) of the scan against the mesh layer, as one undoable step; logs the RMS before and after.",
+           "", OpCategory::None, hasCloud, [](Session& s, const ActionArgs& a) {
+               const ScanLayerId id = registrationLayer(s, a);
+               const ScanLayer& scan = s.document().scans().get(id);
+               const ScanLayer& meshLayer = meshLayerFor(s, a);
+               const int iterations = a.integerOr("iterations", 20);
+               const double maxDistance = a.numberOr("max-distance", 1.0);
+               if (iterations < 1 || iterations > 1000) throw InvalidArgumentError("iterations must be 1 … 1000");
+               if (!(maxDistance > 0) || !std::isfinite(maxDistance)) throw InvalidArgumentError("max-distance must be a positive number of metres");
+               const auto t0 = std::chrono::steady_clock::now();
+               const PointCloud cloud = transformedPoints(scan, true);
+               if (cloud.empty()) throw InvalidStateError("scan-icp: layer '" + scan.name + "' has no visible points");
+               const Mesh mesh = transformedMesh(meshLayer);
+               const ScanToMeshFit before = scanToMeshFit(cloud, mesh, maxDistance);
+               // registerToMesh works on positions relative to the cloud's origin; as a world transform
+               // it is that matrix conjugated by the origin, applied after the current registration.
+               const glm::dmat4 local = lidar::registerToMesh(cloud, mesh, iterations, maxDistance);
+               const glm::dmat4 next = transformAbout(local, -cloud.origin) * scan.transform;
+               PointCloud moved;
+               moved.origin = cloud.origin;
+               moved.positions.reserve(cloud.size());
+               for (const auto& p : cloud.positions) moved.positions.push_back(glm::vec3(local * glm::dvec4(glm::dvec3(p), 1.0)));
+               const ScanToMeshFit after = scanToMeshFit(moved, mesh, maxDistance);
+               const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+               const double yaw = std::atan2(local[0][1], local[0][0]) * 180.0 / 3.14159265358979323846;
+               const std::string name = scan.name;
+               const std::string label = "ICP " + name + fmt(": RMS %.3f → %.3f m", before.rms, after.rms);
+               s.undoStack().push(std::make_unique<SetScanTransform>(id, next, label));
+               report(label + " (" + std::to_string(before.inliers) + " → " + std::to_string(after.inliers) + " of " +
+                      std::to_string(after.samples) + " sampled points within " + fmt("%g m", maxDistance) + fmt("; moved %.3f %.3f %.3f m", local[3][0], local[3][1], local[3][2]) +
+                      fmt(", yaw %.3f°; %.0f ms)", yaw, ms));
+           }});
+    r.add({"scan-nudge", "Nudge scan", "scan-nudge [scan=NAME|ID] [dx=0] [dy=0] [dz=0] [yaw=0]",
+           "Moves the scan by dx, dy, dz metres and turns it by yaw degrees about its vertical centre line (one undoable step).", "",
+           OpCategory::None, hasCloud, [](Session& s, const ActionArgs& a) {
+               const ScanLayerId id = registrationLayer(s, a);
+               const ScanLayer& l = s.document().scans().get(id);
+               const glm::dvec3 d(a.numberOr("dx", 0.0), a.numberOr("dy", 0.0), a.numberOr("dz", 0.0));
+               const double yaw = a.numberOr("yaw", 0.0);
+               if (!std::isfinite(d.x) || !std::isfinite(d.y) || !std::isfinite(d.z) || !std::isfinite(yaw))
+                   throw InvalidArgumentError("scan-nudge: dx, dy, dz and yaw must be finite numbers");
+               if (d == glm::dvec3(0.0) && yaw == 0.0) throw InvalidArgumentError("scan-nudge: give dx=, dy=, dz= (metres) or yaw= (degrees)");
+               const glm::dmat4 next = yawAndTranslate(yaw, d, layerCentre(l)) * l.transform;
+               s.undoStack().push(std::make_unique<SetScanTransform>(id, next, "Nudge " + l.name + fmt(" by %g, %g, %g m, %g°", d.x, d.y, d.z, yaw)));
+           }});
+    r.add({"scan-reset-transform", "Reset scan registration", "scan-reset-transform [scan=NAME|ID]",
+           "Puts the scan back at its file's coordinates (undoable).", "", OpCategory::None, hasCloud, [](Session& s, const ActionArgs& a) {
+               const ScanLayerId id = registrationLayer(s, a);
+               const ScanLayer& l = s.document().scans().get(id);
+               if (!l.hasTransform()) throw InvalidStateError("scan layer '" + l.name + "' is not registered (its transform is the identity)");
+               s.undoStack().push(std::make_unique<SetScanTransform>(id, glm::dmat4(1.0), "Reset registration of " + l.name));
            }});
 }
 

@@ -33,7 +33,7 @@ bool layersBounds(const Document& doc, glm::dvec3& lo, glm::dvec3& hi, bool sele
             const std::size_t step = selectedOnly ? 1 : std::max<std::size_t>(1, l.pointCount() / 200000);
             for (std::size_t i = 0; i < l.pointCount(); i += step) {
                 if (!l.pointVisible(i) || (selectedOnly && !(l.state(i) & kPointSelected))) continue;
-                const glm::dvec3 p = l.cloud->world(i);
+                const glm::dvec3 p = l.transformedWorld(i);
                 if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
                 lo = glm::min(lo, p);
                 hi = glm::max(hi, p);
@@ -41,8 +41,9 @@ bool layersBounds(const Document& doc, glm::dvec3& lo, glm::dvec3& hi, bool sele
             }
         } else if (l.mesh && !selectedOnly) {
             for (std::uint32_t v = 0; v < l.mesh->vertices.size(); ++v) {
-                lo = glm::min(lo, l.mesh->world(v));
-                hi = glm::max(hi, l.mesh->world(v));
+                const glm::dvec3 p(l.transform * glm::dvec4(l.mesh->world(v), 1.0));
+                lo = glm::min(lo, p);
+                hi = glm::max(hi, p);
                 any = true;
             }
         }
@@ -52,9 +53,13 @@ bool layersBounds(const Document& doc, glm::dvec3& lo, glm::dvec3& hi, bool sele
 
 }  // namespace
 
-ScanView::ScanView(Studio& studio) : m_studio(studio) {}
+ScanView::ScanView(Studio& studio) : m_studio(studio) {
+    // scan-icp's RMS report goes to this studio's log (the registry has no studio to talk to).
+    setScanActionLog([this](const std::string& line) { m_studio.log(LogEntry::Info, line); });
+}
 
 ScanView::~ScanView() {
+    setScanActionLog({});
     if (m_pickWorker.joinable()) m_pickWorker.join();
 }
 
@@ -162,10 +167,28 @@ std::optional<ScanPick> ScanView::pickAtWindow(double x, double y) {
         if (!l || !l->visible) return false;
         return kind != render::PickKind::Point || l->pointVisible(e);
     };
-    const render::PickResult r = m_picking->pickAt(pickCamera(), x - m_rect.x, y - m_rect.y,
-                                                   render::pickRadiusPixels(m_pickRadius, scale), filter);
-    if (!r.hit) return std::nullopt;
-    return describe(r);
+    // The BVH holds the layers as read; a registered layer is picked by moving the ray into its
+    // file coordinates instead (one pick per distinct transform, the camera composed with the
+    // layer's model matrix), the hit moved back. Rigid transforms keep the depths comparable.
+    std::vector<glm::dmat4> transforms;
+    for (const ScanLayer& l : doc.scans().all())
+        if (std::find(transforms.begin(), transforms.end(), l.transform) == transforms.end()) transforms.push_back(l.transform);
+    const render::PickCamera base = pickCamera();
+    render::PickResult best;
+    for (const glm::dmat4& t : transforms) {
+        render::PickCamera cam = base;
+        cam.viewProjection = base.viewProjection * transformAbout(t, base.renderOrigin);
+        const auto only = [&](std::uint64_t owner, render::PickKind kind, std::uint32_t e) {
+            const ScanLayer* l = doc.scans().find(static_cast<ScanLayerId>(owner));
+            return l && l->transform == t && filter(owner, kind, e);
+        };
+        render::PickResult r = m_picking->pickAt(cam, x - m_rect.x, y - m_rect.y, render::pickRadiusPixels(m_pickRadius, scale), only);
+        if (!r.hit) continue;
+        r.position = glm::dvec3(t * glm::dvec4(r.position, 1.0));
+        if (!best.hit || r.depth < best.depth) best = r;
+    }
+    if (!best.hit) return std::nullopt;
+    return describe(best);
 }
 
 void ScanView::selectInWindow(const std::vector<glm::dvec2>& poly, bool lasso, bool add, bool remove) {
@@ -184,8 +207,10 @@ void ScanView::selectInWindow(const std::vector<glm::dvec2>& poly, bool lasso, b
         Transaction tx(s.undoStack(), remove ? "Deselect points" : "Select points");
         for (const ScanLayer& l : doc.scans().all()) {
             if (!l.cloud || !l.visible) continue;
-            std::vector<std::uint32_t> idx = lasso ? selectPointsInLasso(l, proj, local)
-                                                   : selectPointsInRect(l, proj, local.front(), local.back());
+            ScreenProjection lp = proj;  // a registered layer is projected through its model matrix
+            if (l.hasTransform()) lp.viewProjection = proj.viewProjection * transformAbout(l.transform, origin);
+            std::vector<std::uint32_t> idx = lasso ? selectPointsInLasso(l, lp, local)
+                                                   : selectPointsInRect(l, lp, local.front(), local.back());
             if (!add && !remove && l.countWith(kPointSelected) > 0)
                 tx.add(SetPointStates::forAll(l.id, kPointSelected, {0, kPointSelected}, "Clear selection"));
             if (idx.empty()) continue;
@@ -283,6 +308,18 @@ void ScanView::input(const ViewInput& in, const render::ViewRect& rect) {
             moved = true;
         }
         if (ImGui::IsKeyPressed(GLFW_KEY_F)) fitToSelection();
+        if (in.alt || io.KeyAlt) {
+            // Nudge shortcuts: Alt+←/→ x, Alt+↑/↓ y, Alt+PgUp/PgDn z, Alt+[ / ] yaw (one undo step each).
+            const struct {
+                int key;
+                NudgeAxis axis;
+                int sign;
+            } keys[] = {{GLFW_KEY_LEFT, NudgeAxis::X, -1},      {GLFW_KEY_RIGHT, NudgeAxis::X, +1},        {GLFW_KEY_DOWN, NudgeAxis::Y, -1},
+                        {GLFW_KEY_UP, NudgeAxis::Y, +1},        {GLFW_KEY_PAGE_DOWN, NudgeAxis::Z, -1},    {GLFW_KEY_PAGE_UP, NudgeAxis::Z, +1},
+                        {GLFW_KEY_LEFT_BRACKET, NudgeAxis::Yaw, -1}, {GLFW_KEY_RIGHT_BRACKET, NudgeAxis::Yaw, +1}};
+            for (const auto& k : keys)
+                if (m_studio.keyPressedThisFrame(k.key)) nudge(k.axis, k.sign);
+        }
     }
     if (moved) {
         m_lastMotion = nowSeconds();
@@ -321,6 +358,86 @@ void ScanView::render(const render::ViewRect& rect, int) {
     m_renderer->sync(doc.scans(), m_settings);
     const double aspect = rect.height > 0 ? double(rect.width) / rect.height : 1.0;
     m_renderer->draw(doc.scans(), m_camera.view(m_renderer->origin()), m_camera.projection(aspect), m_settings);
+}
+
+ActionArgs nudgeArgs(NudgeAxis axis, int sign, double step, double stepDegrees) {
+    ActionArgs a;
+    const char* key = axis == NudgeAxis::X ? "dx" : axis == NudgeAxis::Y ? "dy" : axis == NudgeAxis::Z ? "dz" : "yaw";
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.17g", sign * (axis == NudgeAxis::Yaw ? stepDegrees : step));
+    a.named[key] = buf;
+    return a;
+}
+
+bool ScanView::nudge(NudgeAxis axis, int sign) {
+    const Document& doc = m_studio.session().document();
+    ScanLayerId target = kNoScanLayer;
+    for (const ScanLayer& l : doc.scans().all())
+        if (l.isCloud() && (target == kNoScanLayer || l.id == m_nudgeLayer)) target = l.id;
+    if (target == kNoScanLayer) return false;
+    ActionArgs a = nudgeArgs(axis, sign, m_nudgeStep, m_nudgeDegrees);
+    a.named["scan"] = std::to_string(target);
+    return m_studio.runAction("scan-nudge", a);
+}
+
+void ScanView::registrationPanel() {
+    const Document& doc = m_studio.session().document();
+    bool anyCloud = false, anyMesh = false;
+    for (const ScanLayer& l : doc.scans().all()) anyCloud = anyCloud || l.isCloud(), anyMesh = anyMesh || l.isMesh();
+    if (!anyCloud) return;
+    if (!ImGui::CollapsingHeader("Registration (nudge, ICP)")) return;
+    // The layer that moves: the chosen one, else the last cloud (what scan-nudge picks).
+    const ScanLayer* target = nullptr;
+    for (const ScanLayer& l : doc.scans().all())
+        if (l.isCloud() && (!target || l.id == m_nudgeLayer)) target = &l;
+    if (ImGui::BeginCombo("Layer", target ? target->name.c_str() : "")) {
+        for (const ScanLayer& l : doc.scans().all())
+            if (l.isCloud() && ImGui::Selectable((std::to_string(l.id) + " " + l.name).c_str(), target && l.id == target->id)) m_nudgeLayer = l.id;
+        ImGui::EndCombo();
+    }
+    ImGui::SetNextItemWidth(80);
+    ImGui::InputDouble("step m", &m_nudgeStep, 0.0, 0.0, "%.3f");
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(70);
+    ImGui::InputDouble("step °", &m_nudgeDegrees, 0.0, 0.0, "%.2f");
+    m_nudgeStep = std::clamp(m_nudgeStep, 0.001, 10.0);
+    m_nudgeDegrees = std::clamp(m_nudgeDegrees, 0.01, 45.0);
+    const struct {
+        const char* label;
+        NudgeAxis axis;
+        int sign;
+    } buttons[] = {{"-x", NudgeAxis::X, -1}, {"+x", NudgeAxis::X, +1}, {"-y", NudgeAxis::Y, -1}, {"+y", NudgeAxis::Y, +1},
+                   {"-z", NudgeAxis::Z, -1}, {"+z", NudgeAxis::Z, +1}, {"-yaw", NudgeAxis::Yaw, -1}, {"+yaw", NudgeAxis::Yaw, +1}};
+    for (int i = 0; i < 8; ++i) {
+        if (i % 2) ImGui::SameLine();
+        else if (i) ImGui::SameLine(0, 14);
+        if (ImGui::ArrowButton(buttons[i].label, buttons[i].sign < 0 ? ImGuiDir_Left : ImGuiDir_Right)) nudge(buttons[i].axis, buttons[i].sign);
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s (Alt+%s in the view)", buttons[i].label,
+                                                      buttons[i].axis == NudgeAxis::X ? (buttons[i].sign < 0 ? "Left" : "Right")
+                                                      : buttons[i].axis == NudgeAxis::Y ? (buttons[i].sign < 0 ? "Down" : "Up")
+                                                      : buttons[i].axis == NudgeAxis::Z ? (buttons[i].sign < 0 ? "PgDn" : "PgUp")
+                                                                                        : (buttons[i].sign < 0 ? "[" : "]"));
+    }
+    ImGui::TextUnformatted("   x          y          z         yaw");
+    if (!anyMesh) ImGui::BeginDisabled();
+    if (ImGui::Button("ICP to mesh") && target) {
+        ActionArgs a;
+        a.named["scan"] = std::to_string(target->id);
+        m_studio.runAction("scan-icp", a);
+    }
+    if (!anyMesh) ImGui::EndDisabled();
+    ImGui::SameLine();
+    if (ImGui::Button("Reset") && target) {
+        ActionArgs a;
+        a.named["scan"] = std::to_string(target->id);
+        m_studio.runAction("scan-reset-transform", a);
+    }
+    if (target && target->hasTransform()) {
+        const glm::dmat4& t = target->transform;
+        ImGui::Text("moved %.3f %.3f %.3f m, yaw %.3f°", t[3][0], t[3][1], t[3][2], std::atan2(t[0][1], t[0][0]) * 180.0 / 3.14159265358979323846);
+    } else {
+        ImGui::TextUnformatted("as read from the file");
+    }
 }
 
 void ScanView::toolbar() {
@@ -398,6 +515,8 @@ void ScanView::panel() {
     ImGui::SliderFloat("Mesh opacity", &m_settings.meshOpacity, 0.0f, 1.0f);
     ImGui::SliderFloat("Pick radius", &m_pickRadius, 0.0f, 12.0f, "%.0f px");
     ImGui::Text("drawn %zu points (budget moving %zu, rest %zu; 0 = all)", drawnPoints(), movingBudget, restBudget);
+    ImGui::Separator();
+    registrationPanel();
     ImGui::Separator();
     if (m_pick) ImGui::TextUnformatted(m_pick->description.c_str());
     if (m_pick) {

@@ -6,11 +6,15 @@
 //   left drag orbit · right/middle drag pan · wheel zoom · W/A/S/D fly, Q/E down/up (Shift: 5x)
 //   left click picks (Navigate), adds a measurement point (Measure), drags a rectangle or lasso
 //   (Select tools; Shift adds to the selection, Ctrl removes). F fits to the selection (or all).
+//   Alt+←/→, Alt+↑/↓, Alt+PgUp/PgDn, Alt+[ / ] nudge the scan by the step along x, y, z or in yaw
+//   (scan-nudge, one undo step each; the Registration part of the panel has the same as buttons,
+//   the step, ICP and reset). Registered layers are drawn, picked and selected where they are shown.
 // Level of detail: while the camera moves (and 0.25 s after) each frame draws a prefix of the
 // LOD-ordered points (movingBudget); at rest it draws restBudget (0 = all). On llvmpipe the
 // defaults are 200 k / 2 M points, on a GPU all points in both cases.
 
 #include "app/view.h"
+#include "model/actions/action_registry.h"
 #include "render/embree_picking.h"
 #include "render/scan_camera.h"
 #include "render/scan_renderer.h"
@@ -24,6 +28,10 @@
 namespace fenestra {
 
 enum class ScanTool { Navigate, Measure, SelectRect, SelectLasso };
+enum class NudgeAxis { X, Y, Z, Yaw };
+
+/// The scan-nudge arguments of one nudge click: ±step metres along an axis, or ±stepDegrees of yaw.
+ActionArgs nudgeArgs(NudgeAxis axis, int sign, double step, double stepDegrees);
 
 /// What the panel shows about a pick.
 struct ScanPick {
@@ -59,6 +67,11 @@ public:
     /// Applies a rectangle or lasso selection given in window pixels (one undo step).
     void selectInWindow(const std::vector<glm::dvec2>& windowPolygon, bool lasso, bool add, bool remove);
     void fitToSelection();
+    /// One nudge of the chosen (else the last) cloud layer by the panel's step via scan-nudge
+    /// (one undo step). Returns whether it ran.
+    bool nudge(NudgeAxis axis, int sign);
+    double nudgeStep() const { return m_nudgeStep; }
+    void setNudgeStep(double metres, double degrees) { m_nudgeStep = metres, m_nudgeDegrees = degrees; }
     /// The rectangle the view was last rendered into (window pixels).
     const render::ViewRect& viewRect() const { return m_rect; }
     std::size_t drawnPoints() const { return m_renderer ? m_renderer->lastDrawnPoints() : 0; }
@@ -68,6 +81,7 @@ private:
     void syncPicking();
     render::PickCamera pickCamera() const;
     ScanPick describe(const render::PickResult& r) const;
+    void registrationPanel();
 
     Studio& m_studio;
     std::unique_ptr<render::ScanRenderer> m_renderer;
@@ -89,6 +103,8 @@ private:
     bool m_dragging = false;
     double m_pressX = 0, m_pressY = 0;
     float m_pickRadius = 4.0f;  // logical pixels
+    double m_nudgeStep = 0.05, m_nudgeDegrees = 0.5;  // metres, degrees per nudge
+    ScanLayerId m_nudgeLayer = kNoScanLayer;
 };
 
 /// Registers the scan view, its panel and the file opener for scans and meshes.

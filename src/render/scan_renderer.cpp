@@ -269,6 +269,11 @@ void ScanRenderer::sync(const ScanLayers& layers, const ScanDrawSettings& settin
 void ScanRenderer::draw(const ScanLayers& layers, const glm::dmat4& view, const glm::dmat4& projection,
                         const ScanDrawSettings& settings) {
     const glm::mat4 mvp(projection * view);
+    // A registered layer (ScanLayer::transform, scan-icp / scan-nudge) is drawn through its model
+    // matrix, so moving a scan never re-uploads its points; composed in double, then cast.
+    const auto layerMvp = [&](const ScanLayer& layer) {
+        return layer.hasTransform() ? glm::mat4(projection * view * transformAbout(layer.transform, m_origin)) : mvp;
+    };
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LEQUAL);
     m_lastDrawn = 0;
@@ -291,6 +296,7 @@ void ScanRenderer::draw(const ScanLayers& layers, const glm::dmat4& view, const 
             // Faces pushed back slightly so wireframe lines on them win the depth test.
             glEnable(GL_POLYGON_OFFSET_FILL);
             glPolygonOffset(1.0f, 1.0f);
+            m_meshShader.set("u_mvp", layerMvp(layer));
             m_meshShader.set("u_lit", 1);
             m_meshShader.set("u_color", glm::vec4(settings.meshColor, settings.meshOpacity));
             it->second->faces.draw();
@@ -321,6 +327,7 @@ void ScanRenderer::draw(const ScanLayers& layers, const glm::dmat4& view, const 
         std::size_t count = b.count;
         if (settings.budget > 0 && total > settings.budget)
             count = std::max<std::size_t>(1, static_cast<std::size_t>(double(b.count) * double(settings.budget) / double(total)));
+        m_pointShader.set("u_mvp", layerMvp(layer));
         glBindVertexArray(b.vao);
         glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(count));
         m_lastDrawn += count;
