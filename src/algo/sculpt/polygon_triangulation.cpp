@@ -142,7 +142,7 @@ public:
         return true;
     }
 
-    bool clip(int start, std::size_t count, std::vector<std::array<std::uint32_t, 3>>& out) {
+    bool clip(int start, std::size_t count, bool allowDegenerate, std::vector<std::array<std::uint32_t, 3>>& out) {
         // Uniform grid over the remaining nodes for the point-in-ear tests.
         glm::dvec2 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
         for (const Node& nd : nodes) {
@@ -203,13 +203,18 @@ public:
             }
             e = at(e).next;
             if (++fails > remaining) {
-                // No strict ear: drop a vertex that sits on a straight line or spike (zero area),
-                // which is what bridges and collinear outline vertices leave at the end.
+                // No strict ear: cut off a vertex that sits on a straight line (as a zero-area
+                // triangle, so that a neighbour face using the vertex finds its edges: no T-junction)
+                // or the tip of a spike (bridge leftovers: dropped).
                 bool dropped = false;
                 int i = e;
                 for (std::size_t k = 0; k < remaining; ++k, i = at(i).next) {
                     const int a = at(i).prev, c = at(i).next;
-                    if (std::abs(cross(at(a).p, at(i).p, at(c).p)) <= eps && at(a).p != at(c).p) {
+                    if (std::abs(cross(at(a).p, at(i).p, at(c).p)) <= eps) {
+                        if (at(a).p != at(c).p && at(a).index != at(i).index && at(c).index != at(i).index) {
+                            if (!allowDegenerate) return false;
+                            out.push_back({at(a).index, at(i).index, at(c).index});
+                        }
                         at(i).removed = true;
                         at(a).next = c;
                         at(c).prev = a;
@@ -224,14 +229,20 @@ public:
             }
         }
         const int a = at(e).prev, c = at(e).next;
-        if (cross(at(a).p, at(e).p, at(c).p) > eps) out.push_back({at(a).index, at(e).index, at(c).index});
+        const glm::dvec2 &A = at(a).p, &E = at(e).p, &C = at(c).p;
+        if (cross(A, E, C) > eps) out.push_back({at(a).index, at(e).index, at(c).index});
+        else if (A != E && E != C && A != C) {  // three distinct collinear points: a zero-area triangle
+            if (!allowDegenerate) return false;
+            out.push_back({at(a).index, at(e).index, at(c).index});
+        }
         return true;
     }
 };
 
 }  // namespace
 
-bool triangulatePolygon(const std::vector<std::vector<glm::dvec2>>& rings, std::vector<std::array<std::uint32_t, 3>>& out) {
+bool triangulatePolygon(const std::vector<std::vector<glm::dvec2>>& rings, std::vector<std::array<std::uint32_t, 3>>& out,
+                        bool allowDegenerate) {
     out.clear();
     if (rings.empty() || rings[0].size() < 3) return false;
     EarClipper ec;
@@ -250,7 +261,47 @@ bool triangulatePolygon(const std::vector<std::vector<glm::dvec2>>& rings, std::
     std::sort(holes.begin(), holes.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
     for (const auto& h : holes)
         if (!ec.bridge(h.second, outer)) return false;
-    return ec.clip(outer, ec.nodes.size(), out);
+    if (!ec.clip(outer, ec.nodes.size(), true, out)) return false;
+    // Zero-area triangles (three collinear vertices of different rings, or a vertex on a straight
+    // stretch) are flipped away with their neighbour across the long edge: (a, b, c) with b on ac and
+    // the neighbour (a, c, d) become (a, b, d) and (b, c, d).
+    std::vector<glm::dvec2> pts;
+    for (const auto& r : rings) pts.insert(pts.end(), r.begin(), r.end());
+    double span = 0.0;
+    for (const auto& p : pts) span = std::max(span, std::max(std::abs(p.x - pts[0].x), std::abs(p.y - pts[0].y)));
+    const double eps = span * span * 1e-15;
+    const auto area2 = [&](const std::array<std::uint32_t, 3>& t) { return cross(pts[t[0]], pts[t[1]], pts[t[2]]); };
+    bool degenerate = false;
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        if (area2(out[i]) > eps) continue;
+        bool fixed = false;
+        for (int k = 0; k < 3 && !fixed; ++k) {
+            // b = out[i][k] in the middle of a = out[i][k+2], c = out[i][k+1]? Try each vertex as b.
+            const std::uint32_t b = out[i][static_cast<std::size_t>(k)];
+            const std::uint32_t c = out[i][static_cast<std::size_t>((k + 1) % 3)];
+            const std::uint32_t a = out[i][static_cast<std::size_t>((k + 2) % 3)];
+            const glm::dvec2 ab = pts[b] - pts[a], ac = pts[c] - pts[a];
+            const double t = glm::dot(ab, ac);
+            if (!(t > 0.0 && t < glm::dot(ac, ac))) continue;
+            for (std::size_t j = 0; j < out.size() && !fixed; ++j) {
+                if (j == i) continue;
+                for (int m = 0; m < 3; ++m) {
+                    if (out[j][static_cast<std::size_t>(m)] == a && out[j][static_cast<std::size_t>((m + 1) % 3)] == c) {
+                        const std::uint32_t d = out[j][static_cast<std::size_t>((m + 2) % 3)];
+                        const std::array<std::uint32_t, 3> t1{a, b, d}, t2{b, c, d};
+                        if (area2(t1) > eps && area2(t2) > eps) {
+                            out[i] = t1;
+                            out[j] = t2;
+                            fixed = true;
+                        }
+                        break;
+                    }
+                }
+            }
+        }
+        if (!fixed) degenerate = true;
+    }
+    return allowDegenerate || !degenerate;
 }
 
 std::vector<glm::dvec2> projectToPlane(const std::vector<glm::dvec3>& points, const glm::dvec3& n) {

@@ -15,8 +15,11 @@ namespace fenestra::sculpt {
 /// concatenated in order (ring 0 first). Holes are joined to the outline by bridges (Eberly's
 /// visible-vertex rule), then ears are clipped with a uniform grid for the point-in-ear tests, so
 /// hundreds of holes take milliseconds. Returns false (and leaves `out` unspecified) when the rings
-/// are degenerate or no ear can be found (self-intersecting input).
-bool triangulatePolygon(const std::vector<std::vector<glm::dvec2>>& rings, std::vector<std::array<std::uint32_t, 3>>& out);
+/// are degenerate or no ear can be found (self-intersecting input). Where only collinear vertices are
+/// left, `allowDegenerate` emits zero-area triangles (so every vertex stays on its edges: no
+/// T-junctions); without it the call fails instead.
+bool triangulatePolygon(const std::vector<std::vector<glm::dvec2>>& rings, std::vector<std::array<std::uint32_t, 3>>& out,
+                        bool allowDegenerate = true);
 
 /// 2-D coordinates of planar 3-D points in a frame of the plane with normal `n` (so that a polygon
 /// counter-clockwise about n stays counter-clockwise).

@@ -34,11 +34,17 @@ std::uint64_t edgeKey(std::uint32_t a, std::uint32_t b) {
 }
 
 // The margin is harmless where the start cap has empty space (difference) or solid (union) behind
-// it — every case but a first code '-#' (solid wall behind) or '+$' (open air behind).
+// it — every case but a first code '-#' (solid wall behind) or '+$' (open air behind). It is only
+// needed where the start cap is not bit-exactly on the face it starts from: a first code (the wall
+// plane is the coarse mesh's, the cap comes from the frame) or a later code with an offset (the
+// shrunk polygon is recomputed). A later code without offset starts on the previous box's face
+// with the very same coordinates; a margin there would only add 1e-4 m coplanar strips along the
+// previous box's side faces, whose Steiner points corefinement must round.
 double marginOf(const SculptBox& b, double margin) {
     if (b.code == 0 && ((b.op == SculptOp::Difference && b.direction == SculptDirection::OutOf) ||
                         (b.op == SculptOp::Union && b.direction == SculptDirection::Into)))
         return 0.0;
+    if (b.code > 0 && b.offset == 0.0) return 0.0;
     return margin;
 }
 
@@ -56,7 +62,7 @@ BoxShape shapeOf(const SculptBox& b, double margin) {
     const glm::dvec3 back = -axis * margin;
     for (const auto& p : b.base) {
         s.points.push_back(p + back);
-        s.points.push_back(p + b.extrusion + axis * margin);
+        s.points.push_back(p + b.extrusion);
     }
     for (const PrismFace& f : prismFaces(b))
         if (f.area > 0.0) s.axes.push_back(f.normal);
@@ -410,19 +416,42 @@ SculptResult sculpt(const Mesh& coarse, const std::vector<SculptBox>& boxes, con
 
     detail::TriSoup soup;
     detail::BooleanTimes times;
+    // Merges (if asked) and checks (if asked) a boolean result; a merge that spoils a good mesh is
+    // dropped. Returns false with `why` when the result fails the checks.
+    const auto finish = [&](const detail::TriSoup& s, std::string& why) {
+        auto t1 = Clock::now();
+        Mesh raw = meshOf(s, coarse.origin);
+        Mesh out = options.mergeCoplanar ? mergeCoplanarTriangles(raw) : raw;
+        st.msOutput += msSince(t1);
+        if (!options.checkOutput) {
+            result.mesh = std::move(out);
+            return true;
+        }
+        t1 = Clock::now();
+        MeshCheck chk = checkMesh(out);
+        if (!chk.ok() && options.mergeCoplanar) {
+            MeshCheck rawChk = checkMesh(raw);
+            if (rawChk.ok()) {
+                st.note = "coplanar merge dropped (it gave: " + chk.summary() + ")";
+                out = std::move(raw);
+                chk = rawChk;
+            }
+        }
+        st.msCheck += msSince(t1);
+        if (!chk.ok()) {
+            why = "the output fails the checks: " + chk.summary();
+            return false;
+        }
+        result.mesh = std::move(out);
+        return true;
+    };
+
     bool done = false;
     if (options.path != SculptOptions::Path::Nef) {
         std::string why;
-        if (detail::corefineAll(coarseTris, pl.operands, soup, why, times)) {
-            if (options.checkOutput) {
-                t0 = Clock::now();
-                const MeshCheck chk = checkMesh(meshOf(soup, coarse.origin));
-                st.msCheck = msSince(t0);
-                if (chk.ok()) done = true;
-                else why = "the corefinement output fails the checks: " + chk.summary();
-            } else {
-                done = true;
-            }
+        if (detail::corefineAll(coarseTris, pl.operands, soup, why, times, options.exactConstructions)) {
+            done = finish(soup, why);
+            if (!done) why = "corefinement: " + why;
         }
         if (done) {
             st.path = "corefinement (" + mode + ")";
@@ -443,13 +472,14 @@ SculptResult sculpt(const Mesh& coarse, const std::vector<SculptBox>& boxes, con
                                        (st.fallbackReason.empty() ? "" : "; the fast path refused: " + st.fallbackReason));
         }
         st.path = "nef (" + mode + ")";
+        std::string why;
+        // The exact result is the answer even when it is not a 2-manifold (boxes touching along an
+        // edge make a non-manifold solid): keep it, say so.
+        if (!finish(soup, why)) st.note += (st.note.empty() ? "" : "; ") + ("exact path: " + why);
     }
     st.msConvert = times.convert;
     st.msBoolean = times.boolean;
-    t0 = Clock::now();
-    result.mesh = meshOf(soup, coarse.origin);
-    if (options.mergeCoplanar) result.mesh = mergeCoplanarTriangles(result.mesh);
-    st.msOutput = times.output + msSince(t0);
+    st.msOutput += times.output;
     st.msTotal = msSince(tStart);
     return result;
 }

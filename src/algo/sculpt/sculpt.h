@@ -23,8 +23,9 @@
 // a 1e-16 m skin). Behind a start cap lies what the previous step left: empty space in front of a
 // wall for '-$', solid for '+#', the void of the previous difference box, the solid of the previous
 // union box — so the extension does not change the result as long as nothing else lies within
-// `margin` of the cap. (A first code '-#' or '+$' has the wall's solid or the open air behind it:
-// no margin there.)
+// `margin` of the cap. No margin for a first code '-#' or '+$' (the wall's solid or the open air
+// lies behind it), nor for a later code with offset 0: its start cap is the previous box's face with
+// the same coordinates, exactly coplanar, which both paths handle exactly.
 //
 // Errors: InvalidArgumentError for an empty or non-finite coarse mesh, boxes with zero/non-finite
 // depth or degenerate bases, or when both paths fail (the message says why each failed).
@@ -42,21 +43,24 @@ struct SculptOptions {
     enum class Path { Auto, Corefinement, Nef };
     Path path = Path::Auto;       // Auto: corefinement, Nef on refusal; Corefinement: throw on refusal
     double margin = 1e-4;         // metres, see above
-    bool checkOutput = true;      // run checkMesh on the fast path's output (and fall back if it fails)
+    bool checkOutput = true;      // checkMesh on the output: the fast path falls back when it fails, the exact
+                                  // path keeps its result and says so in stats.note
     bool mergeCoplanar = true;    // merge coplanar triangles into polygon faces (mergeCoplanarTriangles)
     bool staged = true;           // false: one boolean per box in Algorithm 1 order (the paper's way)
+    bool exactConstructions = true;  // fast path on Epeck: intersection points exact, rounded once at the end
 };
 
 struct SculptStats {
     std::string path;             // "corefinement (staged)", "nef (staged)", "corefinement (sequential: why)", …
     std::string fallbackReason;   // why the fast path was not used; empty when it was
+    std::string note;             // the coplanar merge was dropped, the exact output failed checkMesh, …
     std::size_t boxCount = 0;
     std::size_t stageCount = 0;   // codes per face, maximum over faces
     std::size_t operandCount = 0; // boolean operations performed
     double msPlan = 0.0;          // staging and overlap tests
     double msConvert = 0.0;       // building the CGAL operands (and Nef polyhedra)
     double msBoolean = 0.0;       // the boolean operations
-    double msCheck = 0.0;         // checkMesh of the fast path's output
+    double msCheck = 0.0;         // checkMesh of the output
     double msOutput = 0.0;        // conversion back to Mesh and coplanar merge
     double msTotal = 0.0;
 };

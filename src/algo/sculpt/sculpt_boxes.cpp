@@ -174,6 +174,7 @@ std::vector<SculptBox> buildSculptBoxes(const PlacedElement& element, int elemen
             box.element = elementIndex;
             box.face = f;
             box.code = c;
+            box.offset = code.offset;
             std::vector<glm::dvec3> start;
             if (!prev) {
                 if (code.direction != SculptDirection::Into && code.direction != SculptDirection::OutOf)
@@ -224,10 +225,11 @@ Mesh boxMesh(const SculptBox& box, double margin) {
     const double depth = box.depth();
     const glm::dvec3 axis = depth > 0.0 ? box.extrusion / depth : glm::dvec3(0.0);
     const glm::dvec3 back = -axis * margin;
-    const glm::dvec3 ext = box.extrusion + axis * margin;
     m.vertices.reserve(2 * n);
     for (const auto& p : box.base) m.vertices.push_back(p + back);
-    for (const auto& p : box.base) m.vertices.push_back(p + back + ext);
+    // The far cap computed exactly as prismFaces does, so that a later box starting on it (or
+    // ending level with it) shares its coordinates bit for bit: no 1e-16 m steps and slivers.
+    for (const auto& p : box.base) m.vertices.push_back(p + box.extrusion);
     std::vector<std::uint32_t> bottom, top;
     for (std::size_t i = 0; i < n; ++i) {
         bottom.push_back(static_cast<std::uint32_t>(n - 1 - i));

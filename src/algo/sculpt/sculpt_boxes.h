@@ -67,6 +67,7 @@ struct SculptBox {
     int element = -1;  // index into the element list
     int face = -1;     // face index in the element's template
     int code = -1;     // code index in that face's codes (0 = first)
+    double offset = 0.0;  // the code's offset (metres); with 0 a later box starts exactly on a previous face
 
     double depth() const { return glm::length(extrusion); }
     double volume() const;  // |base area| × depth

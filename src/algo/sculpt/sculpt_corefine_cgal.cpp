@@ -2,6 +2,7 @@
 // and the self-intersection count of checkMesh. One of the two CGAL translation units of sculpting.
 #include "algo/sculpt/sculpt_internal.h"
 
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
@@ -26,8 +27,10 @@ double msSince(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-bool toSurfaceMesh(const Mesh& m, SM& sm, std::string& why, const char* what) {
-    std::vector<K::Point_3> pts;
+template <class Mesh3>
+bool toSurfaceMesh(const Mesh& m, Mesh3& sm, std::string& why, const char* what) {
+    using P = typename Mesh3::Point;
+    std::vector<P> pts;
     pts.reserve(m.vertices.size());
     for (const auto& v : m.vertices) pts.emplace_back(v.x, v.y, v.z);
     std::vector<std::vector<std::size_t>> polys;
@@ -45,9 +48,9 @@ bool toSurfaceMesh(const Mesh& m, SM& sm, std::string& why, const char* what) {
     return true;
 }
 
-}  // namespace
-
-bool corefineAll(const Mesh& coarse, const std::vector<Operand>& operands, TriSoup& out, std::string& why, BooleanTimes& times) {
+template <class Kernel>
+bool corefineWith(const Mesh& coarse, const std::vector<Operand>& operands, TriSoup& out, std::string& why, BooleanTimes& times) {
+    using SM = CGAL::Surface_mesh<typename Kernel::Point_3>;
     auto t0 = std::chrono::steady_clock::now();
     SM model;
     if (!toSurfaceMesh(coarse, model, why, "the coarse mesh")) return false;
@@ -96,7 +99,7 @@ bool corefineAll(const Mesh& coarse, const std::vector<Operand>& operands, TriSo
     for (auto v : model.vertices()) {
         index[v.idx()] = static_cast<std::uint32_t>(out.points.size());
         const auto& p = model.point(v);
-        out.points.emplace_back(p.x(), p.y(), p.z());
+        out.points.emplace_back(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z()));
     }
     for (auto f : model.faces()) {
         std::array<std::uint32_t, 3> tri{};
@@ -113,6 +116,14 @@ bool corefineAll(const Mesh& coarse, const std::vector<Operand>& operands, TriSo
     }
     times.output += msSince(t0);
     return true;
+}
+
+}  // namespace
+
+bool corefineAll(const Mesh& coarse, const std::vector<Operand>& operands, TriSoup& out, std::string& why, BooleanTimes& times,
+                 bool exactConstructions) {
+    if (exactConstructions) return corefineWith<CGAL::Exact_predicates_exact_constructions_kernel>(coarse, operands, out, why, times);
+    return corefineWith<K>(coarse, operands, out, why, times);
 }
 
 std::size_t countSelfIntersections(const TriSoup& soup) {

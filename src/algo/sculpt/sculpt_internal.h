@@ -33,7 +33,9 @@ struct BooleanTimes {
 
 /// The fast path. Returns false with `why` set when corefinement refuses (input not a closed,
 /// self-intersection-free 2-manifold bounding a volume, a boolean returning false or throwing).
-bool corefineAll(const Mesh& coarse, const std::vector<Operand>& operands, TriSoup& out, std::string& why, BooleanTimes& times);
+/// `exactConstructions`: Epeck instead of Epick (intersection points exact until the final rounding).
+bool corefineAll(const Mesh& coarse, const std::vector<Operand>& operands, TriSoup& out, std::string& why, BooleanTimes& times,
+                 bool exactConstructions);
 
 /// The exact path (Nef_polyhedron_3 over Epeck). The coarse mesh may consist of several closed,
 /// possibly overlapping components. Throws InvalidArgumentError when it cannot be used.

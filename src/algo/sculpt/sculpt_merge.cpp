@@ -3,6 +3,7 @@
 #include "algo/sculpt/polygon_triangulation.h"
 #include "algo/sculpt/sculpt.h"
 
+#include <algorithm>
 #include <cmath>
 #include <unordered_map>
 
@@ -80,7 +81,8 @@ Mesh mergeCoplanarTriangles(const Mesh& mesh, double angleToleranceDeg, double d
                 auto it = directed.find(key(b, a));
                 if (it == directed.end()) continue;
                 const std::size_t g = it->second;
-                if (regionOf[g] >= 0 || glm::dot(normal[g], r.normal) < cosTol) continue;
+                const double dot = glm::dot(normal[g], r.normal);
+                if (regionOf[g] >= 0 || dot < cosTol) continue;
                 bool planar = true;
                 for (auto v : mesh.faces[g]) planar = planar && std::abs(glm::dot(r.normal, mesh.vertices[v]) - d) <= distanceTolerance;
                 if (!planar) continue;
@@ -201,7 +203,7 @@ Mesh mergeCoplanarTriangles(const Mesh& mesh, double angleToleranceDeg, double d
                 }
             }
             std::vector<std::array<std::uint32_t, 3>> tris;
-            if (ok && triangulatePolygon(rings2, tris)) {
+            if (ok && triangulatePolygon(rings2, tris, false)) {
                 for (const auto& t : tris) out.push_back({ids[t[0]], ids[t[1]], ids[t[2]]});
                 continue;
             }
