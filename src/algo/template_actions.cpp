@@ -18,8 +18,16 @@
 namespace fenestra {
 namespace {
 
-std::mutex g_ioMutex;
-TemplateFileIo g_io;
+// Function-local statics: front ends install the access from static initialisers of their own
+// translation units (cmd_enhance.cpp), which may run before this file's globals would be constructed.
+std::mutex& ioMutex() {
+    static std::mutex m;
+    return m;
+}
+TemplateFileIo& installedIo() {
+    static TemplateFileIo io;
+    return io;
+}
 
 bool hasScanLayer(const Document& doc, bool cloud) {
     for (const ScanLayer& l : doc.scans().all())
@@ -81,15 +89,16 @@ void sculptToFile(const Document& doc, const ActionArgs& a) {
 }  // namespace
 
 void installTemplateFileIo(TemplateFileIo io) {
-    std::lock_guard<std::mutex> lock(g_ioMutex);
-    g_io = std::move(io);
+    std::lock_guard<std::mutex> lock(ioMutex());
+    installedIo() = std::move(io);
 }
 
 const TemplateFileIo& templateFileIo(const std::string& what) {
-    std::lock_guard<std::mutex> lock(g_ioMutex);
-    if (!g_io.readTemplate || !g_io.writeMesh)
+    std::lock_guard<std::mutex> lock(ioMutex());
+    const TemplateFileIo& io = installedIo();
+    if (!io.readTemplate || !io.writeMesh)
         throw UnsupportedError(what, "this program has no file access for templates and meshes (installTemplateFileIo was not called)");
-    return g_io;
+    return io;
 }
 
 namespace {

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -133,4 +134,19 @@ TEST(CliEnhance, BadTemplatesAndOutputsGiveExitCodesAndNamedMessages) {
     auto noScan = runCli("enhance --scan " + d.file("none.ply") + " --templates " + d.file("window.offc") + " --out " + d.file("o.obj"));
     EXPECT_EQ(noScan.exitCode, 3) << noScan.output;
     EXPECT_FALSE(std::filesystem::exists(d.file("o.obj")));
+}
+
+TEST(CliEnhance, RunScriptsCanLoadAndAssignTemplates) {
+    // `fenestra-cli run` shares the template actions' file access installed by cmd_enhance.cpp.
+    TempDir d;
+    writeRect(d.file("window.offc"), 1.4, 1.8, "{-(0.25/0)$}");
+    std::filesystem::copy_file(kSource + "/assets/facade_sample.png", d.file("facade.png"));
+    std::ofstream(d.file("s.txt")) << "open-image facade.png\ntemplate-load window.offc\ntemplate-assign 0 template=window weight=1.5\nsave\n";
+    const auto r = runCli("run " + d.file("p.fenestra") + " " + d.file("s.txt"));
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    std::ifstream in(d.file("p.fenestra"));
+    const nlohmann::json j = nlohmann::json::parse(in);
+    EXPECT_EQ(j["version"], 2);
+    EXPECT_EQ(j["templates"][0]["name"], "window");
+    EXPECT_EQ(j["facades"][0]["root"]["attributes"]["template"]["weight"], 1.5);
 }
