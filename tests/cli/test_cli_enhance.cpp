@@ -103,6 +103,16 @@ TEST(CliEnhance, SampleScanGivesAClosedDetailedMeshAndAReport) {
     EXPECT_EQ(j["mesh"]["self_intersections"], 0);
     EXPECT_EQ(j["elements"], w["placements"].size());
 
+    // The paper's exact path (Nef polyhedra) gives the same solid.
+    const auto ex = runCli("enhance --scan " + kScan + " --mesh " + kMesh + " --templates " + d.file("window.offc") + "," + d.file("shop.offc") +
+                           " --exact --out " + d.file("exact.off") + " --json " + d.file("exact.json"));
+    ASSERT_EQ(ex.exitCode, 0) << ex.output;
+    std::ifstream exIn(d.file("exact.json"));
+    const nlohmann::json je = nlohmann::json::parse(exIn);
+    EXPECT_NE(je["sculpt"]["path"].get<std::string>().find("nef"), std::string::npos) << je["sculpt"].dump();
+    EXPECT_NEAR(je["mesh"]["volume"].get<double>(), j["mesh"]["volume"].get<double>(), 1e-6 * j["mesh"]["volume"].get<double>());
+    EXPECT_TRUE(je["mesh"]["ok"].get<bool>());
+
     const Obj obj = readObj(d.file("detailed.obj"));
     ASSERT_GT(obj.faces.size(), 6u) << "more than the coarse box";
     const auto [open, mis] = openAndMisoriented(obj);
