@@ -457,3 +457,16 @@ TEST(SculptPreview, HolesInTheWallAndBoxesThatFollowTheSlider) {
     }
     EXPECT_NEAR(area, 20.0 * 15.0 - n * 1.2 * 1.5, 1e-9);
 }
+
+TEST(SculptBoxes, TheStartCapIsNotSculptable) {
+    // '-#' after '+#': the entering face along '#' would be the slab's back, which lies on the wall
+    // (not a face of the model); the only sculptable face along '#' is the slab's front.
+    PlacedElement e;
+    e.cpm = rect(1.0, 1.0, {code(SculptOp::Union, 0.5, 0.0, SculptDirection::OutOf), code(SculptOp::Difference, 0.1, 0.1, SculptDirection::OutOf)});
+    e.frame = wallFrame();
+    e.position = {1.0, 1.0};
+    const auto b = buildSculptBoxes(e);
+    ASSERT_EQ(b.size(), 2u);
+    expectNear3(boxLo(b[1]), {1.1, -0.6, 1.1}, "B2 lo");
+    expectNear3(boxHi(b[1]), {1.9, -0.5, 1.9}, "B2 hi");
+}

@@ -320,7 +320,7 @@ std::string MeshCheck::summary() const {
     return buf;
 }
 
-MeshCheck checkMesh(const Mesh& mesh) {
+MeshCheck checkMesh(const Mesh& mesh, bool selfIntersections) {
     MeshCheck c;
     c.vertices = mesh.vertices.size();
     c.faces = mesh.faces.size();
@@ -388,7 +388,7 @@ MeshCheck checkMesh(const Mesh& mesh) {
             if (groups > 1) ++c.nonManifoldVertices;
         }
     }
-    c.selfIntersections = detail::countSelfIntersections(soupOf(mesh));
+    if (selfIntersections) c.selfIntersections = detail::countSelfIntersections(soupOf(mesh));
     c.volume = meshVolume(mesh);
     return c;
 }
@@ -418,29 +418,39 @@ SculptResult sculpt(const Mesh& coarse, const std::vector<SculptBox>& boxes, con
     detail::BooleanTimes times;
     // Merges (if asked) and checks (if asked) a boolean result; a merge that spoils a good mesh is
     // dropped. Returns false with `why` when the result fails the checks.
+    // Checks (if asked) and merges (if asked) a boolean result. The full check runs on the boolean's
+    // own triangles (well shaped, so the self-intersection test is fast); the merge only
+    // re-triangulates planar regions inside their outlines (and verifies their areas), so the merged
+    // mesh gets the topological checks and must keep the volume. A merge that fails them is dropped.
+    // Returns false with `why` when the result fails the checks.
     const auto finish = [&](const detail::TriSoup& s, std::string& why) {
         auto t1 = Clock::now();
         Mesh raw = meshOf(s, coarse.origin);
-        Mesh out = options.mergeCoplanar ? mergeCoplanarTriangles(raw) : raw;
-        st.msOutput += msSince(t1);
-        if (!options.checkOutput) {
-            result.mesh = std::move(out);
+        MeshCheck chk;
+        if (options.checkOutput) {
+            chk = checkMesh(raw);
+            st.msCheck += msSince(t1);
+            if (!chk.ok()) {
+                why = "the output fails the checks: " + chk.summary();
+                return false;
+            }
+        }
+        if (!options.mergeCoplanar) {
+            result.mesh = std::move(raw);
             return true;
         }
         t1 = Clock::now();
-        MeshCheck chk = checkMesh(out);
-        if (!chk.ok() && options.mergeCoplanar) {
-            MeshCheck rawChk = checkMesh(raw);
-            if (rawChk.ok()) {
-                st.note = "coplanar merge dropped (it gave: " + chk.summary() + ")";
+        Mesh out = mergeCoplanarTriangles(raw);
+        st.msOutput += msSince(t1);
+        if (options.checkOutput) {
+            t1 = Clock::now();
+            const MeshCheck m = checkMesh(out, false);
+            st.msCheck += msSince(t1);
+            const bool same = std::abs(m.volume - chk.volume) <= 1e-9 * std::abs(chk.volume);
+            if (!m.closed() || !m.manifold() || !m.oriented() || m.degenerateFaces > 0 || !same) {
+                st.note = "coplanar merge dropped (it gave: " + m.summary() + ")";
                 out = std::move(raw);
-                chk = rawChk;
             }
-        }
-        st.msCheck += msSince(t1);
-        if (!chk.ok()) {
-            why = "the output fails the checks: " + chk.summary();
-            return false;
         }
         result.mesh = std::move(out);
         return true;

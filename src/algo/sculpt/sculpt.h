@@ -94,9 +94,9 @@ struct MeshCheck {
 };
 
 /// Checks a polygon mesh: closed, 2-manifold, consistently oriented, no degenerate faces, free of
-/// self-intersections, positive volume. Polygons are fan-triangulated for the intersection test.
-/// Throws nothing.
-MeshCheck checkMesh(const Mesh& mesh);
+/// self-intersections (skipped, reported as 0, when `selfIntersections` is false: it is the costly
+/// part), positive volume. Polygons are ear-clipped for the intersection test. Throws nothing.
+MeshCheck checkMesh(const Mesh& mesh, bool selfIntersections = true);
 
 /// Signed volume (m³) of a closed polygon mesh, faces counter-clockwise from outside.
 double meshVolume(const Mesh& mesh);

@@ -182,14 +182,21 @@ std::vector<SculptBox> buildSculptBoxes(const PlacedElement& element, int elemen
                 start = poly;
             } else {
                 const bool entering = code.op != prev->op;
-                const PrismFace* best = nullptr;
-                // `faces` must outlive `best`.
+                // `faces` must outlive `best`. faces[0], the start cap, is never a face of the model
+                // (glued to the solid it grew from, or the opening of a cut), so not sculptable.
                 const std::vector<PrismFace> faces = prismFaces(*prev);
-                for (const PrismFace& pf : faces) {
-                    const double cosine = glm::dot(pf.normal, dir);
-                    const bool match = entering ? cosine < -kParallel : cosine > kParallel;
-                    if (match && (!best || pf.area > best->area * (1.0 + 1e-12))) best = &pf;
-                }
+                const auto pick = [&](bool enter) {
+                    const PrismFace* best = nullptr;
+                    for (std::size_t k = 1; k < faces.size(); ++k) {
+                        const PrismFace& pf = faces[k];
+                        const double cosine = glm::dot(pf.normal, dir);
+                        const bool match = enter ? cosine < -kParallel : cosine > kParallel;
+                        if (match && (!best || pf.area > best->area * (1.0 + 1e-12))) best = &pf;
+                    }
+                    return best;
+                };
+                const PrismFace* best = pick(entering);
+                if (!best) best = pick(!entering);  // only one of the two exists: the paper takes it
                 if (!best)
                     throw InvalidArgumentError(where(elementIndex, f, c) + ": the previous box has no sculptable face along '" +
                                                std::string(1, toSymbol(code.direction)) + "'");

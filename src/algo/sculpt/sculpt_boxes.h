@@ -24,8 +24,11 @@
 //      - op equals the previous op: the FAR face, whose outward normal is +D: the new box continues
 //        beyond the previous one (a deeper recess behind a recess, a protrusion on a protrusion;
 //        a '+d' after a '+' works with the bottom face, as the paper says).
-//    Several candidates with the same orientation (a polygon with two horizontal top edges): the one
-//    of largest area, the first in face order on a tie. The new box is that face shrunk by the
+//    The previous box's start cap is never a candidate (it is glued to the solid it grew from, or it
+//    is the opening of a cut: not a face of the model, so Fig. 11 counts 5 sculptable faces); when
+//    the rule's face does not exist for that reason, the opposite one is taken, the only sculptable
+//    face along D. Several candidates with the same orientation (a polygon with two horizontal top
+//    edges): the one of largest area, the first in face order on a tie. The new box is that face shrunk by the
 //    code's offset on every side, extruded `depth` along D starting in the face's plane.
 //    Example, balcony f2 = {+(0.5/0)#}{-(0.5/0.05)d}{-(0.1/0)$} on a w × h face at wall height y0:
 //      B1 = [0,w] × [y0,y0+h] × depth [0, 0.5] (union);  B2 = top face of B1 shrunk 0.05:

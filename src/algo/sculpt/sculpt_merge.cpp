@@ -204,8 +204,28 @@ Mesh mergeCoplanarTriangles(const Mesh& mesh, double angleToleranceDeg, double d
             }
             std::vector<std::array<std::uint32_t, 3>> tris;
             if (ok && triangulatePolygon(rings2, tris, false)) {
-                for (const auto& t : tris) out.push_back({ids[t[0]], ids[t[1]], ids[t[2]]});
-                continue;
+                // Counter-clockwise triangles whose areas add up to the region's cannot overlap.
+                double want = 0.0, got = 0.0, scale = 0.0;
+                for (const auto& ring : rings2)
+                    for (std::size_t i = 0; i < ring.size(); ++i) {
+                        const auto& p = ring[i];
+                        const auto& q = ring[(i + 1) % ring.size()];
+                        want += 0.5 * (p.x * q.y - q.x * p.y);
+                        scale += std::abs(0.5 * (p.x * q.y - q.x * p.y));
+                    }
+                std::vector<glm::dvec2> flat;
+                for (const auto& ring : rings2) flat.insert(flat.end(), ring.begin(), ring.end());
+                bool positive = true;
+                for (const auto& t : tris) {
+                    const glm::dvec2 &a = flat[t[0]], &b = flat[t[1]], &c = flat[t[2]];
+                    const double ar = 0.5 * ((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x));
+                    positive = positive && ar > 0.0;
+                    got += ar;
+                }
+                if (positive && std::abs(got - want) <= 1e-9 * std::max(1.0, scale)) {
+                    for (const auto& t : tris) out.push_back({ids[t[0]], ids[t[1]], ids[t[2]]});
+                    continue;
+                }
             }
             r.clean = false;  // keep its triangles, and the vertices they need, next pass
             retry = true;
