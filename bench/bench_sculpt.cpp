@@ -8,7 +8,8 @@
 // every fourth element is the paper's balcony f2 (three codes). Baseline in the same run: one
 // corefinement of the wall with a single recess, so the ratio says how many single booleans a
 // whole façade costs. Each case runs 3 times (exact 2,000 and the sequential cases once); the
-// fastest run is shown. The exact path at 2,000 is skipped when 520 took more than 15 s.
+// fastest run is shown, as wall-clock and as process CPU time (the honest single-core number when
+// the machine is shared: wall-clock then includes other jobs' time slices). The exact path at 2,000 is skipped when 520 took more than 15 s.
 //
 //   taskset -c 0 build/bench/bench_sculpt [--quick]     (--quick: 52 and 520 only)
 
@@ -20,6 +21,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <string>
 
 using namespace fenestra;
@@ -29,6 +31,13 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+// CPU time of this process: on a machine shared with other jobs the wall clock also counts the time
+// the scheduler gave to them.
+double cpuMs() {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
 
 struct Facade {
     Mesh coarse;
@@ -80,6 +89,7 @@ Facade facade(int n, bool balconies) {
 
 struct Run {
     double ms = 1e300;
+    double cpu = 1e300;
     SculptStats stats;
     MeshCheck check;
 };
@@ -89,8 +99,10 @@ Run best(const Facade& f, SculptOptions opt, int repeats) {
     const auto boxes = buildSculptBoxes(f.elements);
     for (int i = 0; i < repeats; ++i) {
         const auto t = Clock::now();
+        const double c0 = cpuMs();
         SculptResult res = sculpt::sculpt(f.coarse, boxes, opt);
         const double ms = msSince(t);
+        r.cpu = std::min(r.cpu, cpuMs() - c0);
         if (ms < r.ms) {
             r.ms = ms;
             r.stats = res.stats;
@@ -100,12 +112,18 @@ Run best(const Facade& f, SculptOptions opt, int repeats) {
     return r;
 }
 
+// "nef (sequential: why)" → "nef (sequential)": the reason is long, the fallback line says enough.
+std::string shortPath(const std::string& p) {
+    const auto colon = p.find(':');
+    return colon == std::string::npos ? p : p.substr(0, colon) + ")";
+}
+
 void row(const char* name, std::size_t elements, const Run& r, double baseline, double paperMin) {
     char paper[32] = "";
     if (paperMin > 0) std::snprintf(paper, sizeof paper, "paper %.3f min", paperMin);
-    std::printf("%-22s %6zu %6zu  %-26s %10.1f %8.1f %8.1f %8.1f %8.1f %7.0fx  %-5s %s\n", name, elements, r.stats.boxCount, r.stats.path.c_str(), r.ms,
-                r.stats.msConvert, r.stats.msBoolean, r.stats.msOutput, r.stats.msCheck, r.ms / baseline, r.check.ok() ? "ok" : "FAIL",
-                paper);
+    std::printf("%-22s %6zu %6zu  %-26s %10.1f %9.1f %8.1f %8.1f %8.1f %8.1f %7.0fx  %-5s %s\n", name, elements, r.stats.boxCount,
+                shortPath(r.stats.path).c_str(), r.ms, r.cpu, r.stats.msConvert, r.stats.msBoolean, r.stats.msOutput,
+                r.stats.msCheck, r.cpu / baseline, r.check.ok() ? "ok" : "FAIL", paper);
     if (!r.check.ok()) std::printf("    check: %s\n", r.check.summary().c_str());
     if (!r.stats.fallbackReason.empty() && r.stats.fallbackReason != "the exact path was requested")
         std::printf("    fallback: %s\n", r.stats.fallbackReason.c_str());
@@ -125,10 +143,11 @@ int main(int argc, char** argv) {
     exactSeq.staged = false;
 
     const Facade one = facade(1, false);
-    const double baseline = best(one, fast, 5).ms;
-    std::printf("baseline: one corefinement of the wall with one recess: %.2f ms\n\n", baseline);
-    std::printf("%-22s %6s %6s  %-26s %10s %8s %8s %8s %8s %8s  %-5s\n", "case", "elems", "boxes", "path", "total ms", "convert",
-                "boolean", "output", "check", "ratio", "valid");
+    const double baseline = best(one, fast, 5).cpu;
+    std::printf("baseline: one corefinement of the wall with one recess: %.2f ms CPU\n", baseline);
+    std::printf("(stage columns convert/boolean/output/check are wall-clock ms of the fastest run)\n\n");
+    std::printf("%-22s %6s %6s  %-26s %10s %9s %8s %8s %8s %8s %8s  %-5s\n", "case", "elems", "boxes", "path", "wall ms", "cpu ms",
+                "convert", "boolean", "output", "check", "cpu/base", "valid");
 
     double exact520 = 0.0;
     for (int n : {52, 520, 2000}) {
