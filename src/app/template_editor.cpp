@@ -30,7 +30,7 @@ TemplateDraft::TemplateDraft(const CodedPlanarMesh& mesh, std::string libraryNam
 FaceCodeStatus TemplateDraft::parse(std::size_t face) {
     FaceCodeStatus st;
     try {
-        m_mesh.faces.at(face).codes = parseFaceCodes(m_codeText.at(face), "face " + std::to_string(face));
+        m_mesh.faces.at(face).codes = parseFaceCodes(m_codeText.at(face), "codes");
     } catch (const Error& e) {
         st.ok = false;
         st.message = e.what();

@@ -237,10 +237,8 @@ void TemplateStudio::registerActions(ActionRegistry& r) {
            OpCategory::None, nullptr, [this](Session&, const ActionArgs&) {
                m_tasks.wait();
                if (auto out = m_tasks.poll()) {
-                   const bool failed = out->status == TaskOutcome::Status::Failed;
-                   const std::string err = out->label + ": " + out->error;
-                   applyFinished(std::move(*out));
-                   if (failed) throw InvalidStateError(err);
+                   // A script must fail loudly when the job failed or its result did not apply.
+                   if (!applyFinished(std::move(*out))) throw InvalidStateError(m_studio.logEntries().back().text);
                }
            }});
     r.add({"task-cancel", "Cancel background job", "task-cancel", "Asks the running background job to stop; nothing of it is applied.", "",
@@ -298,19 +296,25 @@ void TemplateStudio::startJob(const std::string& actionId, const ActionArgs& arg
     m_studio.log(LogEntry::Info, action->label + " started in the background");
 }
 
-void TemplateStudio::applyFinished(TaskOutcome out) {
+bool TemplateStudio::applyFinished(TaskOutcome out) {
+    bool ok = true;
     char took[64];
     std::snprintf(took, sizeof took, " (%.2f s)", out.seconds);
     switch (out.status) {
         case TaskOutcome::Status::Finished:
             m_pendingApply = std::move(out.apply);
-            if (m_studio.runAction("task-apply")) m_studio.log(LogEntry::Info, out.label + " finished" + took);
+            ok = m_studio.runAction("task-apply");
+            if (ok) m_studio.log(LogEntry::Info, out.label + " finished" + took);
             m_pendingApply = nullptr;
             break;
         case TaskOutcome::Status::Cancelled: m_studio.log(LogEntry::Info, out.label + " cancelled; nothing changed" + std::string(took)); break;
-        case TaskOutcome::Status::Failed: m_studio.log(LogEntry::Error, out.label + ": " + out.error); break;
+        case TaskOutcome::Status::Failed:
+            m_studio.log(LogEntry::Error, out.label + ": " + out.error);
+            ok = false;
+            break;
     }
     m_studio.requestRedraw();
+    return ok;
 }
 
 void TemplateStudio::frame() {
@@ -381,10 +385,12 @@ double TemplateStudio::currentPlacementWeight() const {
 void TemplateStudio::setDepthDrag(const DepthDrag& drag) {
     m_drag = drag;
     m_drag.active = true;
+    m_dragExternal = true;
     m_studio.requestRedraw();
 }
 
 void TemplateStudio::commitDrag() {
+    m_dragExternal = false;
     if (!m_drag.active) return;
     const DepthDrag d = m_drag;
     m_drag = {};
@@ -419,7 +425,7 @@ void TemplateStudio::drawUi() {
     }
     if (m_editorOpen) editorWindow();
     // A drag ends when no slider holds it any more (released, or its window closed): one step.
-    if (m_drag.active && !m_dragHeld) commitDrag();
+    if (m_drag.active && !m_dragHeld && !m_dragExternal) commitDrag();
 }
 
 void TemplateStudio::libraryContents() {

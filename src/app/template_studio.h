@@ -72,7 +72,7 @@ public:
     BackgroundTasks& tasks() { return m_tasks; }
     const DepthDrag& depthDrag() const { return m_drag; }
     /// What a depth slider does while it is dragged (tests call it directly): the sculpt view
-    /// previews `drag.value`; nothing changes in the document.
+    /// previews `drag.value`; nothing changes in the document until commitDrag().
     void setDepthDrag(const DepthDrag& drag);
     /// What releasing the slider does: the value becomes one undo step (template-shape-weight of
     /// the selected placed tiles or of all placed tiles; template-weight for a library entry).
@@ -98,7 +98,7 @@ private:
     void sculptDepthBar();
     void depthSlider(const char* label, bool placements, const std::string& name, double current, float width);
     double currentPlacementWeight() const;
-    void applyFinished(TaskOutcome outcome);
+    bool applyFinished(TaskOutcome outcome);
     void startJob(const std::string& actionId, const ActionArgs& args);
 
     Studio& m_studio;
@@ -118,7 +118,8 @@ private:
     std::string m_savePath;
     std::string m_newName;
     DepthDrag m_drag;
-    bool m_dragHeld = false;  // a slider held the drag this frame
+    bool m_dragHeld = false;      // a slider held the drag this frame
+    bool m_dragExternal = false;  // setDepthDrag: held until commitDrag
     std::string m_hoveredTemplate;
     // Arch generator / rectangle parameters (template metres).
     float m_archX = 0, m_archY = 0, m_archW = 1.0f, m_archH = 1.5f;
