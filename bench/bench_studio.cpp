@@ -6,6 +6,9 @@
 #include "app/studio.h"
 
 #include "algo/facade_generator.h"
+#include "algo/sculpt/sculpt.h"
+#include "algo/sculpt/sculpt_preview.h"
+#include "render/mesh_preview_renderer.h"
 
 #include <chrono>
 #include <cstdio>
@@ -13,9 +16,13 @@
 #include <filesystem>
 #include <string>
 
+#include <epoxy/gl.h>
+
 using namespace fenestra;
 
 namespace {
+
+void glFinishForBench() { glFinish(); }
 
 struct Timing {
     double cpuMs = 0;
@@ -41,6 +48,60 @@ std::string rel(int parts) {
         s += std::to_string(double(i) / parts);
     }
     return s;
+}
+
+// The sculpt view's live depth slider (issue 6): a box building whose front wall carries n window
+// recesses {-(0.5/0)$} of 1.4 × 1.8 m on a 2 m × 3 m grid, as the studio's SculptView shows it. The
+// CPU part (a full preview build on a new revision, the in-place depth update of a drag) and the GPU
+// part (triangulation + upload, one draw of 800×600 with glFinish) are timed separately: on llvmpipe
+// the draw is CPU rasterisation and says little about a real GPU.
+void sculptPreviewBench(int frames) {
+    for (int n : {52, 520, 2000}) {
+        const int cols = 26, rows = (n + cols - 1) / cols;
+        const double W = cols * 2.0 + 2.0, H = rows * 3.0 + 2.0;
+        Mesh coarse;
+        for (int i = 0; i < 8; ++i) coarse.vertices.push_back({(i & 1) ? W : 0.0, (i & 2) ? 12.0 : 0.0, (i & 4) ? H : 0.0});
+        coarse.faces = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+        lidar::WallFrame2D frame;
+        frame.width = W;
+        frame.height = H;
+        const CodedPlanarMesh window = rectangleTemplate("W", 1.4, 1.8, {{SculptOp::Difference, 0.5, 0.0, SculptDirection::Into}});
+        std::vector<sculpt::PlacedElement> elements;
+        for (int i = 0; i < n; ++i) elements.push_back({window, frame, {1.3 + 2.0 * (i % cols), 1.6 + 3.0 * (i / cols)}, 1.0});
+        using Clock = std::chrono::steady_clock;
+        auto ms = [](Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); };
+        double build = 1e300, update = 1e300, upload = 1e300, draw = 1e300;
+        std::unique_ptr<sculpt::SculptPreview> preview;
+        for (int r = 0; r < 3; ++r) {
+            const auto t0 = Clock::now();
+            preview = std::make_unique<sculpt::SculptPreview>(coarse, elements);
+            build = std::min(build, ms(t0));
+        }
+        render::MeshPreviewRenderer renderer;
+        render::RenderTarget target(800, 600);
+        render::OrbitCamera cam;
+        renderer.setMesh(preview->mesh(), 0);
+        renderer.frame(cam, 800.0f / 600.0f);
+        for (int i = 0; i < frames; ++i) {
+            // One slider step: every element's depth, as SculptView::applyDrag does.
+            auto t0 = Clock::now();
+            const double scale = 1.0 + 0.05 * (i % 20);
+            for (std::size_t e = 0; e < elements.size(); ++e) preview->setDepthScale(e, scale);
+            update = std::min(update, ms(t0));
+            renderer.setMesh(preview->mesh(), std::uint64_t(i) + 1);
+            upload = std::min(upload, renderer.lastUploadMs());
+            target.bind();
+            render::beginView({0, 0, 800, 600}, 600, {0.2f, 0.22f, 0.26f, 1.0f});
+            t0 = Clock::now();
+            renderer.draw(cam, {0, 0, 800, 600});
+            glFinishForBench();
+            draw = std::min(draw, ms(t0));
+            render::endView();
+        }
+        std::printf("sculpt preview, %4d elements (%6zu triangles): full build %7.2f ms | drag step: depth update %6.2f ms + triangulate/upload %6.2f ms "
+                    "= %6.2f ms (target < 100) | draw 800x600 %7.2f ms\n",
+                    n, renderer.triangleCount(), build, update, upload, update + upload, draw);
+    }
 }
 
 }  // namespace
@@ -96,5 +157,7 @@ int main(int argc, char** argv) {
             st.runLine("set 0/" + std::to_string(i % 40) + "/5 depth=" + std::to_string(-(i % 7) - 1));
             st.renderOffscreen(1);
         }));
+    std::printf("\n(best of %d steps each, single core under taskset -c 0)\n", frames);
+    sculptPreviewBench(frames);
     return 0;
 }
