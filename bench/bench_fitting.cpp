@@ -25,6 +25,7 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -111,6 +112,13 @@ struct Scan {
     double splitMs = 0.0;
 };
 
+// CPU time of this process (the machine is shared: wall time would count the others' load).
+double cpuMs() {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+
 Scan scanAndSplit(double sigma, std::size_t points) {
     synth::SynthSettings s;
     s.scan.targetPoints = points;
@@ -121,11 +129,11 @@ Scan scanAndSplit(double sigma, std::size_t points) {
     const nlohmann::json truth = nlohmann::json::parse(out.truthJson);
     PipelineParams pp;
     pp.mapping.walls = 1;
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = cpuMs();
     const PipelineResult r = runFacadeSplit(out.scan.cloud, out.coarse, pp);
     Scan sc;
     sc.sigma = sigma;
-    sc.splitMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    sc.splitMs = cpuMs() - t0;
     if (r.walls.empty()) {
         std::fprintf(stderr, "sigma %.3f: no wall mapped\n", sigma);
         std::exit(1);
@@ -206,9 +214,6 @@ std::vector<std::vector<glm::dvec2>> groundTruthClusters(const Scan& clean, cons
     return out;
 }
 
-double msSince(std::chrono::steady_clock::time_point t) {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
-}
 
 }  // namespace
 
@@ -254,16 +259,41 @@ int main(int argc, char** argv) {
         std::printf("\n");
     }
 
-    std::printf("\nLambda sweep, 39 templates, per-point EF (right of 30):\n%-6s", "sigma");
+    std::printf("\nCluster box quantile q (0 = facade_split's opening box), per-point EF (right of 30): 3 templates | 39 templates\n%-6s", "sigma");
+    const double qs[] = {0.0, 0.02, 0.05, 0.1, 0.15};
+    for (double q : qs) std::printf(" q=%-5.2f", q);
+    std::printf(" |");
+    for (double q : qs) std::printf(" q=%-5.2f", q);
+    std::printf("\n");
+    for (const Scan& sc : scans) {
+        std::printf("%-6.3f", sc.sigma);
+        for (const auto* lib : {&lib3, &lib39}) {
+            for (double q : qs) {
+                FittingParams fp;
+                fp.lambda = lambda;
+                fp.boxQuantile = q;
+                std::printf(" %7d", score(sc, fitTemplates(sc.wall.grid, *lib, fp), *lib).right);
+            }
+            if (lib == &lib3) std::printf(" |");
+        }
+        std::printf("\n");
+    }
+
+    std::printf("\nLambda sweep, per-point EF (right of 30): 3 templates | 39 templates\n%-6s", "sigma");
     const double lambdas[] = {0.0, 0.25, 0.5, 0.75, 0.9, 1.0};
+    for (double l : lambdas) std::printf(" l=%-5.2f", l);
+    std::printf(" |");
     for (double l : lambdas) std::printf(" l=%-5.2f", l);
     std::printf("\n");
     for (const Scan& sc : scans) {
         std::printf("%-6.3f", sc.sigma);
-        for (double l : lambdas) {
-            FittingParams fp;
-            fp.lambda = l;
-            std::printf(" %7d", score(sc, fitTemplates(sc.wall.grid, lib39, fp), lib39).right);
+        for (const auto* lib : {&lib3, &lib39}) {
+            for (double l : lambdas) {
+                FittingParams fp;
+                fp.lambda = l;
+                std::printf(" %7d", score(sc, fitTemplates(sc.wall.grid, *lib, fp), *lib).right);
+            }
+            if (lib == &lib3) std::printf(" |");
         }
         std::printf("\n");
     }
@@ -272,6 +302,9 @@ int main(int argc, char** argv) {
                 "sigma = 0 boundary clusters; per-point EF, lambda %.2f. Paper (Fig. 22, true template, units not stated) beside.\n",
                 lambda);
     const std::vector<CodedPlanarMesh> va = variantsOf(kTypes[0]);
+    for (bool grown : {false, true}) {
+    std::printf("%s\n", grown ? "d(s) to the outline grown by half the point spacing (where boundary points lie on average):"
+                               : "d(s) to the template's hole outline (Eq. 9 as written):");
     std::printf("%-6s %-7s", "sigma", "paper");
     for (const auto& v : va) std::printf(" %-7s", v.name.c_str());
     std::printf(" lowest\n");
@@ -295,7 +328,18 @@ int main(int argc, char** argv) {
                     keep.push_back(ps[static_cast<std::size_t>(m[k])]);
                     clusters.push_back(gt[k]);
                 }
-            const double r = averageFittingRmse(keep, one, clusters);
+            double r = averageFittingRmse(keep, one, clusters);
+            if (grown) {
+                // The same outline moved outward by half the spacing (the boundary offset fitting uses).
+                const double d = 0.5 * sc.wall.grid.spacing;
+                const auto b = v.bounds();
+                const std::vector<CodedPlanarMesh> g{rectangleTemplate(v.name, b.width() + 2 * d, b.height() + 2 * d, kRecess)};
+                for (auto& p : keep) {
+                    p.x -= d;
+                    p.y -= d;
+                }
+                r = averageFittingRmse(keep, g, clusters);
+            }
             std::printf(" %-7.4f", r);
             if (r < lowest) {
                 lowest = r;
@@ -303,6 +347,7 @@ int main(int argc, char** argv) {
             }
         }
         std::printf(" %s\n", lowestName.c_str());
+    }
     }
 
     std::printf("\nLayout regularisation (Eq. 8), 3 templates, per-point EF: centre error against the truth, metres (mean / max)\n");
@@ -321,16 +366,16 @@ int main(int argc, char** argv) {
                     on.columnSpacingEqual ? "(eq.)" : "     ", b.meanErr, b.maxErr, forced.columnSpacingEqual ? "(eq.)" : "");
     }
 
-    std::printf("\nFitting time, single thread (run under taskset -c 0), for 520 elements (the grid's 30 fitted repeatedly):\n");
+    std::printf("\nFitting CPU time, single thread, for 520 elements (the grid's 30 fitted repeatedly):\n");
     const Scan& sc = scans.back();
     const std::vector<CodedPlanarMesh> lib2{lib3[0], lib3[1]};
     for (const auto* lib : {&lib2, &lib3, &lib39}) {
         FittingParams fp;
         fp.lambda = lambda;
         std::size_t elements = 0;
-        const auto t0 = std::chrono::steady_clock::now();
+        const double t0 = cpuMs();
         while (elements < 520) elements += fitTemplates(sc.wall.grid, *lib, fp).size();
-        const double ms = msSince(t0) * 520.0 / static_cast<double>(elements);
+        const double ms = (cpuMs() - t0) * 520.0 / static_cast<double>(elements);
         std::printf("  %2zu templates: %8.1f ms for 520 elements (%zu fitted); paper Table 2 (Fig. 15, 2 templates): 1.59 min = 95400 ms\n",
                     lib->size(), ms, elements);
     }

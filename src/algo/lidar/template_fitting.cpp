@@ -119,6 +119,7 @@ void checkParams(const FittingParams& p) {
     if (!(p.searchStep > 0.0) || !std::isfinite(p.searchStep)) throw InvalidArgumentError("template fitting: searchStep must be > 0 metres");
     const double n = std::floor(p.searchBox / p.searchStep + 1e-9) + 1.0;
     if (n * n > 1e6) throw InvalidArgumentError("template fitting: more than 10^6 search positions (searchBox / searchStep too large)");
+    if (!(p.boxQuantile >= 0.0 && p.boxQuantile < 0.5)) throw InvalidArgumentError("template fitting: boxQuantile must be in [0, 0.5)");
     if (!std::isfinite(p.boundaryOffset)) throw InvalidArgumentError("template fitting: boundaryOffset must be finite");
     if (!(p.clusterMargin >= 0.0)) throw InvalidArgumentError("template fitting: clusterMargin must be >= 0 metres");
 }
@@ -183,7 +184,22 @@ int tileOf(const FloorRow& f, double x) {
     return static_cast<int>(std::upper_bound(f.columnLines.begin(), f.columnLines.end(), x) - f.columnLines.begin());
 }
 
-Box2 boxOf(const Opening2D& o) { return {o.x0, o.y0, o.x1, o.y1}; }
+Box2 clusterBox(const std::vector<glm::dvec2>& pts, const Opening2D& o, double q) {
+    if (q <= 0.0 || pts.size() < 8) return {o.x0, o.y0, o.x1, o.y1};
+    std::vector<double> xs, ys;
+    for (const glm::dvec2& p : pts) {
+        xs.push_back(p.x);
+        ys.push_back(p.y);
+    }
+    auto quantile = [](std::vector<double>& v, double f) {
+        const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(f * static_cast<double>(v.size() - 1) + 0.5));
+        std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(i), v.end());
+        return v[i];
+    };
+    Box2 b{quantile(xs, q), quantile(ys, q), quantile(xs, 1.0 - q), quantile(ys, 1.0 - q)};
+    if (!(b.x1 > b.x0 && b.y1 > b.y0)) return {o.x0, o.y0, o.x1, o.y1};
+    return b;
+}
 
 }  // namespace
 
@@ -238,7 +254,7 @@ std::vector<TemplatePlacement> fitTemplates(const FacadeGrid& grid, const std::v
 
     auto fitOne = [&](int fi, int column, const Opening2D& o) {
         const std::vector<glm::dvec2> pts = clusterPoints(grid, o, params.clusterMargin);
-        const ClusterFit fit = fitPrepared(ts, pts, boxOf(o), spacing, params);
+        const ClusterFit fit = fitPrepared(ts, pts, clusterBox(pts, o, params.boxQuantile), spacing, params);
         TemplatePlacement tp;
         tp.floor = fi;
         tp.column = column;

@@ -41,8 +41,13 @@ struct FittingParams {
     double searchStep = 0.01;  // step inside it, metres: (searchBox/searchStep + 1)² positions
     EdgeFitNorm edgeFit = EdgeFitNorm::PerPoint;
     /// C_ij = the boundary points of the tile that lie within the opening's box grown by this margin
-    /// (metres); the box of C_ij is the opening box of facade_split (percentiles, robust to strays).
+    /// (metres).
     double clusterMargin = 0.15;
+    /// B(C_ij): the box between the q and 1 − q quantiles of the cluster's x and y (each edge of a
+    /// rectangular hole holds 15–35 % of its boundary points, so q = 0.1 stays on the edges while
+    /// ignoring up to 10 % noise points spilled into or around the hole). 0: facade_split's opening
+    /// box (its 2 % / 98 % percentiles over the whole tile).
+    double boxQuantile = 0.1;
     /// Boundary points are WALL points next to the hole: they lie outside its true edge by between 0
     /// and one point spacing, half a spacing on average, and so does the cluster's box. Template
     /// outline and hole box are compared grown outward by this much (metres; each edge moved along
