@@ -20,6 +20,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -29,24 +30,45 @@
 namespace fenestra::cli {
 namespace {
 
+// Numbers are taken as text and checked here, so a bad value gives one line naming the flag (and the
+// documented exit code of InvalidArgumentError) instead of CLI11's two-line usage error.
 struct Options {
     std::string scan, mesh, json, project;
     std::string segmentation = lidar::toString(lidar::PlaneSegmentationParams{}.method);
-    int walls = 1;
-    double h = 2.0, w = 0.3, alpha = 0.0;
+    std::string walls = "1", h = "2.0", w = "0.3", alpha = "0";
     bool ground = false, top = false, noReplicate = false;
 };
 
+double number(const std::string& flag, const std::string& text, bool allowZero) {
+    std::size_t used = 0;
+    double v = 0;
+    try {
+        v = std::stod(text, &used);
+    } catch (const std::exception&) {
+        used = 0;
+    }
+    if (text.empty() || used != text.size() || !std::isfinite(v) || v < 0 || (!allowZero && v == 0))
+        throw InvalidArgumentError(flag + " " + text + ": expected a " + (allowZero ? "non-negative" : "positive") + " number");
+    return v;
+}
+
 int run(const Options& o) {
+    const double walls = number("--walls", o.walls, false);
+    if (walls != std::floor(walls) || walls > 16) throw InvalidArgumentError("--walls " + o.walls + ": expected a whole number from 1 to 16");
+    const double h = number("--h", o.h, false), w = number("--w", o.w, false), alpha = number("--alpha", o.alpha, true);
     const PointCloud cloud = readPointCloud(o.scan);
     std::optional<Mesh> mesh;
     if (!o.mesh.empty()) mesh = mergeCoplanarFaces(readMesh(o.mesh));
     lidar::PipelineParams p;
-    p.mapping.walls = o.walls;
-    p.segmentation.method = lidar::segmentationMethodFromString(o.segmentation);
-    p.split.h = o.h;
-    p.split.w = o.w;
-    p.split.alpha = o.alpha;
+    p.mapping.walls = static_cast<int>(walls);
+    try {
+        p.segmentation.method = lidar::segmentationMethodFromString(o.segmentation);
+    } catch (const InvalidArgumentError& e) {
+        throw InvalidArgumentError(std::string("--segmentation: ") + e.what());
+    }
+    p.split.h = h;
+    p.split.w = w;
+    p.split.alpha = alpha;
     p.split.groundFloor = o.ground;
     p.split.topFloor = o.top;
     p.split.replicate = !o.noReplicate;
@@ -54,7 +76,7 @@ int run(const Options& o) {
     try {
         result = lidar::runFacadeSplit(cloud, mesh, p);
     } catch (const InvalidArgumentError& e) {
-        throw InvalidArgumentError(o.scan + ": " + e.what());
+        throw InvalidArgumentError(o.scan + (o.mesh.empty() ? "" : " on " + o.mesh) + ": " + e.what());
     }
     nlohmann::json j = lidar::pipelineToJson(result, cloud.origin);
     if (!o.project.empty()) {
@@ -82,12 +104,11 @@ RunFunction setup(CLI::App& sub) {
     auto o = std::make_shared<Options>();
     sub.add_option("--scan", o->scan, "Point cloud (PLY, XYZ/TXT, LAS, PCD)")->required();
     sub.add_option("--mesh", o->mesh, "Coarse model (OBJ, OFF, PLY, CityGML, CityJSON); default: a box fitted to the scan");
-    sub.add_option("--walls", o->walls, "Number of walls (largest vertical segments) to map")->check(CLI::Range(1, 16));
-    sub.add_option("--h", o->h, "Horizontal splitting window h, metres (Eq. 1)")->check(CLI::PositiveNumber);
-    sub.add_option("--w", o->w, "Vertical splitting window w, metres (Eq. 2)")->check(CLI::PositiveNumber);
-    sub.add_option("--alpha", o->alpha, "Alpha-shape radius, metres (default: from the point spacing)")->check(CLI::NonNegativeNumber);
-    sub.add_option("--segmentation", o->segmentation, "Plane segmentation: ransac or region-growing (default: the measured better one)")
-        ->check(CLI::IsMember({"ransac", "region-growing"}));
+    sub.add_option("--walls", o->walls, "Number of walls (largest vertical segments) to map, 1-16 (default 1)");
+    sub.add_option("--h", o->h, "Horizontal splitting window h, metres (Eq. 1; default 2.0)");
+    sub.add_option("--w", o->w, "Vertical splitting window w, metres (Eq. 2; default 0.3)");
+    sub.add_option("--alpha", o->alpha, "Alpha-shape radius, metres (default 0: from the point spacing)");
+    sub.add_option("--segmentation", o->segmentation, "Plane segmentation: ransac or region-growing (default: the measured better one)");
     sub.add_flag("--ground-floor", o->ground, "Model the lowest floor separately");
     sub.add_flag("--top-floor", o->top, "Model the highest floor separately");
     sub.add_flag("--no-replicate", o->noReplicate, "Do not replace occluded floors by the confident one");

@@ -9,6 +9,9 @@
 #include "algo/lidar/wall_mapping.h"
 #include "algo/synth/building_spec.h"
 #include "algo/synth/ground_truth.h"
+#include "io/mesh_io.h"
+#include "io/point_cloud_io.h"
+#include "model/atomic_file.h"
 #include "model/editing.h"
 #include "model/error.h"
 #include "model/project_file.h"
@@ -17,6 +20,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -331,4 +335,61 @@ TEST(LidarFacadeDocument, WallBecomesAnEditableFacade) {
     s.undoStack().undo();
     EXPECT_EQ(canonicalDump(doc), empty);
     std::filesystem::remove_all(dir);
+}
+
+// ---- the bundled sample (assets/scans, what scripts/run.sh splits) ------------------------------
+
+TEST(LidarBundledSample, GivesTheTruthGrid) {
+    const std::filesystem::path dir = std::filesystem::path(FENESTRA_SOURCE_DIR) / "assets" / "scans";
+    const PointCloud cloud = readPointCloud((dir / "scan.ply").string());
+    const Mesh mesh = mergeCoplanarFaces(readMesh((dir / "coarse.obj").string()));
+    Scan sc;
+    sc.truth = nlohmann::json::parse(readFile((dir / "truth.json").string()));
+    const PipelineResult r = runFacadeSplit(cloud, mesh, PipelineParams{});
+    ASSERT_EQ(r.walls.size(), 1u);
+    const WallResult& w = r.walls[0];
+    if (const char* dump = getenv("LIDAR_DUMP_DIR")) {
+        const std::string base = std::string(dump) + "/sample";
+        if (FILE* f = std::fopen((base + "_points.txt").c_str(), "w")) {
+            for (const auto& q : w.wall.points) std::fprintf(f, "%.3f %.3f\n", q.x, q.y);
+            std::fclose(f);
+        }
+        if (FILE* f = std::fopen((base + "_boundary.txt").c_str(), "w")) {
+            for (const auto& q : w.grid.boundary) std::fprintf(f, "%.3f %.3f\n", q.x, q.y);
+            std::fclose(f);
+        }
+        if (FILE* f = std::fopen((base + "_F.txt").c_str(), "w")) {
+            for (std::size_t i = 0; i < w.grid.functions.horizontal.size(); ++i)
+                std::fprintf(f, "%.2f %.3f\n", i * w.grid.functions.step, w.grid.functions.horizontal[i]);
+            std::fclose(f);
+        }
+        if (FILE* f = std::fopen((base + "_boxes.txt").c_str(), "w")) std::fclose(f);
+    }
+    // Column truth: the truth's column lines (midway between opening columns). Floor truth: midway
+    // between the rows of openings — the default building's windows are not centred in their floors
+    // (sill 0.9 m, head 0.5 m under the slab), so the slab levels in floorLines are 0.2 m from the
+    // middle of the gaps, where Section 4.2's minima of F(L_H) put the split lines.
+    const auto tc = truthInOurFrame(sc, 0, w, cloud.origin, true);
+    const auto& tw = sc.truth["walls"][0];
+    std::vector<std::pair<double, double>> rows;
+    for (const char* kind : {"windows", "doors"})
+        for (const auto& o : tw[kind]) rows.push_back({o["v"].get<double>(), o["v"].get<double>() + o["height"].get<double>()});
+    std::sort(rows.begin(), rows.end());
+    std::vector<std::pair<double, double>> merged;
+    for (const auto& row : rows) {
+        if (!merged.empty() && row.first <= merged.back().second) merged.back().second = std::max(merged.back().second, row.second);
+        else merged.push_back(row);
+    }
+    std::vector<double> tf;
+    const glm::dvec3 to = v3(tw["origin"]), tv = v3(tw["v"]);
+    for (std::size_t k = 0; k + 1 < merged.size(); ++k)
+        tf.push_back(glm::dot(to + 0.5 * (merged[k].second + merged[k + 1].first) * tv - (cloud.origin + w.wall.frame.origin), w.wall.frame.v));
+    for (double l : w.grid.floorLines) std::printf("    found floor line %.3f\n", l);
+    for (double l : w.grid.columnLines) std::printf("    found column line %.3f\n", l);
+    ASSERT_EQ(w.grid.floorLines.size(), tf.size()) << "every floor of the sample found";
+    ASSERT_EQ(w.grid.columnLines.size(), tc.size()) << "every column line of the sample found";
+    const double rf = rmsd(w.grid.floorLines, tf), rc = rmsd(w.grid.columnLines, tc);
+    std::printf("[ lidar    ] bundled sample: floor lines RMSD %.3f m, column lines RMSD %.3f m, %zu wall points\n", rf, rc, w.wall.points.size());
+    EXPECT_LT(rf, 0.05);
+    EXPECT_LT(rc, 0.05);
 }

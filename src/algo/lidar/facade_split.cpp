@@ -525,7 +525,121 @@ FacadeGrid splitFacade(const std::vector<glm::dvec2>& points, double width, doub
         if (keep) *keep = std::move(fv);
         return lines;
     };
-    if (g.confidentFloor >= 0) g.columnLines = columnsOf(g.floors[g.confidentFloor], &g.functions.vertical);
+    if (g.confidentFloor >= 0) {
+        g.columnLines = columnsOf(g.floors[g.confidentFloor], &g.functions.vertical);
+        if (p.completeColumns && !bigComp.empty()) {
+            // Where the confident floor lies in an occlusion shadow its F(L_V) is 0 for lack of
+            // evidence, not because the wall is blank there: take F(L_V) of the most confident regular
+            // floor that saw that stretch (balconies stacked over floors 2-4 and tree crowns over
+            // floors 1-2 of the bundled sample leave no floor with every column visible).
+            auto shadowColumns = [&](const FloorRow& f) {
+                std::vector<char> sh(static_cast<std::size_t>(ec), 0);
+                for (int cx = 0; cx < ec; ++cx) {
+                    int all = 0, dark = 0;
+                    for (int cy = static_cast<int>(f.bottom / ecell); cy < er && cy * ecell < f.top; ++cy) {
+                        ++all;
+                        const int c = comp[static_cast<std::size_t>(cy) * ec + cx];
+                        dark += c >= 0 && bigComp[c];
+                    }
+                    sh[static_cast<std::size_t>(cx)] = all > 0 && 2 * dark > all;
+                }
+                return sh;
+            };
+            const std::vector<char> confShadow = shadowColumns(g.floors[g.confidentFloor]);
+            std::vector<int> donors;
+            for (int i = 0; i < nf; ++i)
+                if (i != g.confidentFloor && g.floors[i].kind == FloorKind::Regular) donors.push_back(i);
+            std::stable_sort(donors.begin(), donors.end(), [&](int a, int b) { return g.floors[a].confidence > g.floors[b].confidence; });
+            std::vector<std::vector<std::uint8_t>> donorF(donors.size());
+            std::vector<std::vector<char>> donorShadow(donors.size());
+            std::vector<std::uint8_t> composite = g.functions.vertical;
+            std::vector<char> unknown(nx, 0);  // shadowed on the confident floor and on every donor
+            bool changed = false;
+            for (std::size_t i = 0; i < nx; ++i) {
+                const int cx = std::min(ec - 1, static_cast<int>(static_cast<double>(i) * p.sampleStep / ecell));
+                if (!confShadow[static_cast<std::size_t>(cx)]) continue;
+                unknown[i] = 1;
+                for (std::size_t k = 0; k < donors.size(); ++k) {
+                    if (donorF[k].empty()) {
+                        columnsOf(g.floors[donors[k]], &donorF[k]);
+                        donorShadow[k] = shadowColumns(g.floors[donors[k]]);
+                    }
+                    if (donorShadow[k][static_cast<std::size_t>(cx)]) continue;
+                    changed = changed || composite[i] != donorF[k][i];
+                    composite[i] = donorF[k][i];
+                    unknown[i] = 0;
+                    break;
+                }
+            }
+            // Stretches no floor saw: façades repeat horizontally as they do vertically (the paper's
+            // floor replication), so when the elements seen on both sides of such a stretch are a whole
+            // number m ≥ 2 of the element pitch apart, the m − 1 elements between them are assumed
+            // hidden in it — but only where they would lie entirely in the unseen stretch (a blank wall
+            // that was scanned is evidence of no element).
+            {
+                struct Run {
+                    std::size_t a, b;  // [a, b) samples of ones
+                };
+                std::vector<Run> runs;
+                for (std::size_t i = 0; i < nx;) {
+                    if (!composite[i]) {
+                        ++i;
+                        continue;
+                    }
+                    std::size_t j = i;
+                    while (j < nx && composite[j]) ++j;
+                    const bool touchesUnknown = (i > 0 && unknown[i - 1]) || (j < nx && unknown[j]);
+                    if (i > 0 && j < nx && !touchesUnknown) runs.push_back({i, j});
+                    i = j;
+                }
+                std::vector<double> widths;
+                for (const Run& r : runs) widths.push_back(static_cast<double>(r.b - r.a));
+                double pitch = std::numeric_limits<double>::max();
+                for (std::size_t k = 0; k + 1 < runs.size(); ++k)
+                    pitch = std::min(pitch, 0.5 * static_cast<double>(runs[k + 1].a + runs[k + 1].b - runs[k].a - runs[k].b));
+                // The pitch refined over all gaps (Σ gaps / Σ multiples); boundary-point extents are
+                // ragged by about α, so each gap must match its multiple within 10 % of the pitch.
+                bool regular = runs.size() >= 3;
+                if (regular) {
+                    double sumD = 0, sumM = 0;
+                    for (std::size_t k = 0; k + 1 < runs.size(); ++k) {
+                        const double d = 0.5 * static_cast<double>(runs[k + 1].a + runs[k + 1].b - runs[k].a - runs[k].b);
+                        sumD += d;
+                        sumM += std::round(d / pitch);
+                    }
+                    pitch = sumD / sumM;
+                    for (std::size_t k = 0; regular && k + 1 < runs.size(); ++k) {
+                        const double d = 0.5 * static_cast<double>(runs[k + 1].a + runs[k + 1].b - runs[k].a - runs[k].b);
+                        regular = std::round(d / pitch) >= 1 && std::abs(d - std::round(d / pitch) * pitch) <= 0.1 * pitch;
+                    }
+                }
+                if (regular) {
+                    std::nth_element(widths.begin(), widths.begin() + static_cast<long>(widths.size() / 2), widths.end());
+                    const double width2 = 0.5 * widths[widths.size() / 2];
+                    for (std::size_t k = 0; k + 1 < runs.size(); ++k) {
+                        const double c0 = 0.5 * static_cast<double>(runs[k].a + runs[k].b), c1 = 0.5 * static_cast<double>(runs[k + 1].a + runs[k + 1].b);
+                        const int m = static_cast<int>(std::lround((c1 - c0) / pitch));
+                        for (int j = 1; j < m; ++j) {
+                            const double c = c0 + (c1 - c0) * j / m;
+                            const long a = std::lround(c - width2), b = std::lround(c + width2);
+                            if (a <= 0 || b >= static_cast<long>(nx)) continue;
+                            // The element itself (the run less the window w) must lie in the unseen stretch.
+                            const long half = std::lround(0.5 * p.w / p.sampleStep);
+                            bool hidden = true;
+                            for (long i = a + half; i < b - half && hidden; ++i) hidden = unknown[static_cast<std::size_t>(i)] != 0;
+                            if (!hidden) continue;
+                            std::fill(composite.begin() + a, composite.begin() + b, 1);
+                            changed = true;
+                        }
+                    }
+                }
+            }
+            if (changed) {
+                g.functions.vertical = composite;
+                g.columnLines = zeroIntervalMedians(composite, 0.0, p.sampleStep);
+            }
+        }
+    }
     for (FloorRow& f : g.floors) {
         f.columnLines = f.kind == FloorKind::Regular ? g.columnLines : columnsOf(f, nullptr);
         f.openings = tileOpenings(g.boundary, f.bottom, f.top, f.columnLines, width);
@@ -590,3 +704,4 @@ FacadeGrid splitFacade(const std::vector<glm::dvec2>& points, double width, doub
 }
 
 }  // namespace fenestra::lidar
+

@@ -71,11 +71,23 @@ SegmentationMethod segmentationMethodFromString(const std::string& s) {
     throw InvalidArgumentError("unknown plane segmentation method '" + s + "' (expected ransac or region-growing)");
 }
 
+namespace {
+
+std::vector<PlaneSegment> regionGrowing(const PointCloud& cloud, const PlaneSegmentationParams& prm, bool adapt);
+
+}  // namespace
+
 std::vector<PlaneSegment> detectVerticalPlanesRegionGrowing(const PointCloud& cloud, const PlaneSegmentationParams& prm) {
     if (cloud.empty()) throw InvalidArgumentError("plane segmentation: the scan has no points");
     if (!(prm.voxel > 0) || prm.maxPlanes < 1 || prm.inlierTolerance < 0 || !(prm.growAngleDeg > 0) || prm.growDistance < 0 ||
         !(prm.growCurvature > 0) || prm.mergeAngleDeg < 0)
         throw InvalidArgumentError("plane segmentation: voxel, angles, curvature and plane count must be positive");
+    return regionGrowing(cloud, prm, true);
+}
+
+namespace {
+
+std::vector<PlaneSegment> regionGrowing(const PointCloud& cloud, const PlaneSegmentationParams& prm, bool adapt) {
 
     // ---- voxel grid: one centroid per occupied cell ----
     const std::size_t n = cloud.size();
@@ -105,6 +117,18 @@ std::vector<PlaneSegment> detectVerticalPlanesRegionGrowing(const PointCloud& cl
         cellOfPoint[p] = it->second;
     }
     const std::size_t nc = sum.size();
+    // Growing needs the cells of one surface to touch: on a sparse scan (the far top of a wall, a
+    // 25 k-point wall of 200 m²) cells of 10 cm hold one point or none and break apart. So the cell
+    // grows until the cells hold about kTargetPerCell points on average (a surface's count grows with
+    // the square of the cell), at most 4 × the given voxel.
+    constexpr double kTargetPerCell = 8.0;
+    const double perCell = static_cast<double>(n) / static_cast<double>(nc);
+    if (adapt && perCell < kTargetPerCell) {
+        PlaneSegmentationParams coarser = prm;
+        coarser.voxel = prm.voxel * std::min(4.0, std::sqrt(kTargetPerCell / perCell));
+        if (prm.growDistance <= 0) coarser.growDistance = 1.5 * prm.voxel;  // the band is about noise, not cell size
+        return regionGrowing(cloud, coarser, false);
+    }
     std::vector<glm::dvec3> centroid(nc);
     for (std::size_t c = 0; c < nc; ++c) centroid[c] = sum[c] / static_cast<double>(count[c]);
 
@@ -289,6 +313,8 @@ std::vector<PlaneSegment> detectVerticalPlanesRegionGrowing(const PointCloud& cl
     while (!segs.empty() && segs.back().points.size() < kMinSegmentPoints) segs.pop_back();
     return segs;
 }
+
+}  // namespace
 
 SegmentationScore scoreSegmentation(const PointCloud& cloud, const std::vector<PlaneSegment>& segments, const glm::dvec3& truthNormal,
                                     double truthOffset, const std::vector<std::uint32_t>& truthPoints) {
