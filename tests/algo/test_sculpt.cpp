@@ -470,3 +470,28 @@ TEST(SculptBoxes, TheStartCapIsNotSculptable) {
     expectNear3(boxLo(b[1]), {1.1, -0.6, 1.1}, "B2 lo");
     expectNear3(boxHi(b[1]), {1.9, -0.5, 1.9}, "B2 hi");
 }
+
+TEST(Sculpt, RotatedWallWithBalconies) {
+    // Offsets on a rotated frame give shrunk polygons that are only nearly in their planes: the
+    // margin and the exact constructions must still give the analytic volume and a clean mesh.
+    const double a = 17.0 * 3.14159265358979323846 / 180.0;
+    const glm::dvec3 u(std::cos(a), std::sin(a), 0), nrm(std::sin(a), -std::cos(a), 0);
+    Mesh m = kWall;
+    for (auto& p : m.vertices) p = p.x * u + p.y * (-nrm) + glm::dvec3(0, 0, p.z);
+    std::vector<PlacedElement> els = windows(2, 1.2, 1.5);
+    for (int i = 0; i < 2; ++i) {
+        PlacedElement e;
+        e.cpm = rect(2.0, 1.2, balconyCodes());
+        e.frame = wallFrame();
+        e.position = {6.0 + 3.0 * i, 6.0};
+        els.push_back(e);
+    }
+    for (auto& e : els) {
+        e.frame.u = u;
+        e.frame.normal = nrm;
+    }
+    const auto r = sculpt::sculpt(m, els);
+    EXPECT_EQ(r.stats.path, "corefinement (staged)") << r.stats.fallbackReason;
+    expectOk(r.mesh, "rotated balconies");
+    EXPECT_NEAR(meshVolume(r.mesh), kWallVolume - 2 * 1.2 * 1.5 * 0.5 + 2 * 0.725, 1e-9 * kWallVolume) << r.stats.path;
+}
