@@ -151,6 +151,48 @@ TEST(TemplateFitting, BadParametersAreRefused) {
     EXPECT_THROW(fitCluster({broken}, pts, {0, 0, 1, 1}, 0.05, FittingParams{}), InvalidArgumentError);
 }
 
+TEST(TemplateFitting, GridCellsAndReplicatedOpenings) {
+    // Two floors of 3 m, one column line at 4 m. Floor 1 (confident) has boundary points around a
+    // 1.2 × 1.6 m hole at (1.4, 3.7) and a 2 × 1.6 m one at (5, 3.7); floor 0's left opening was
+    // replicated (occluded), its right tile has no cluster.
+    FacadeGrid g;
+    g.width = 8;
+    g.height = 6;
+    g.spacing = 0.05;
+    g.confidentFloor = 1;
+    g.boundary = outlinePoints(1.4, 3.7, 2.6, 5.3, 0.05, 0.0, 1);
+    const auto right = outlinePoints(5.0, 3.7, 7.0, 5.3, 0.05, 0.0, 2);
+    g.boundary.insert(g.boundary.end(), right.begin(), right.end());
+    FloorRow f0, f1;
+    f0.bottom = 0;
+    f0.top = 3;
+    f1.bottom = 3;
+    f1.top = 6;
+    f0.columnLines = f1.columnLines = {4.0};
+    f1.openings = {{1.4, 3.7, 2.6, 5.3, false}, {5.0, 3.7, 7.0, 5.3, false}};
+    f0.openings = {{1.4, 0.7, 2.6, 2.3, true}};
+    g.floors = {f0, f1};
+    const std::vector<CodedPlanarMesh> ts{rectangleTemplate("A", 1.2, 1.6, kRecess), rectangleTemplate("B", 2.0, 1.6, kRecess)};
+    FittingParams p;
+    p.boundaryOffset = 0.0;
+    const auto ps = fitTemplates(g, ts, p);
+    ASSERT_EQ(ps.size(), 3u);
+    EXPECT_EQ(ps[0].floor, 0);  // sorted by floor, column
+    EXPECT_EQ(ps[0].column, 0);
+    EXPECT_TRUE(ps[0].replicated);
+    EXPECT_EQ(ps[0].templateIndex, 0);
+    EXPECT_NEAR(ps[0].x, 1.4, 1e-9);
+    EXPECT_NEAR(ps[0].y, 0.7, 1e-9);  // the confident floor's placement, moved down by 3 m
+    EXPECT_EQ(ps[1].floor, 1);
+    EXPECT_EQ(ps[1].templateIndex, 0);
+    EXPECT_NEAR(ps[1].x, 1.4, 1e-9);
+    EXPECT_NEAR(ps[1].y, 3.7, 1e-9);
+    EXPECT_FALSE(ps[1].replicated);
+    EXPECT_EQ(ps[2].column, 1);
+    EXPECT_EQ(ps[2].templateIndex, 1);
+    EXPECT_NEAR(ps[2].x, 5.0, 1e-9);
+}
+
 TEST(LayoutRegularisation, AlignsColumnsAndRowsWithEqualGaps) {
     // 3 floors × 4 columns of one 1 × 1.5 m template, centres at x = 2, 6, 10, 14 and y = 1.5, 4.5,
     // 7.5, jittered by up to 4 cm.

@@ -86,7 +86,8 @@ struct FitScore {
 /// confident floor's opening in the same column, translated by the difference of the opening
 /// centres (fitted directly when there is none). Tiles without an opening get nothing. Sorted by
 /// (floor, column). Throws InvalidArgumentError for no templates, an invalid template (validate),
-/// λ outside [0, 1], µ or searchStep not > 0, searchBox < 0, or more than 10^6 search positions.
+/// λ outside [0, 1], µ or searchStep not > 0, searchBox or clusterMargin < 0, boxQuantile outside
+/// [0, 0.5), a non-finite boundaryOffset, or more than 10^6 search positions.
 std::vector<TemplatePlacement> fitTemplates(const FacadeGrid& grid, const std::vector<CodedPlanarMesh>& templates, const FittingParams& params = {});
 
 // ---- the pieces, exposed for tests and the benchmark ------------------------------------------
