@@ -74,13 +74,9 @@ int drawThumbnail(ImDrawList* dl, const CodedPlanarMesh& mesh, ImVec2 p0, ImVec2
             if (v >= 0 && v < static_cast<int>(mesh.vertices.size()))
                 pts.push_back(ImVec2(float(ox + mesh.vertices[static_cast<std::size_t>(v)].x * s), float(oy - mesh.vertices[static_cast<std::size_t>(v)].y * s)));
         if (pts.size() < 3) continue;
-        if (mesh.isHoleFace(f)) {
-            // ImGui fills convex polygons only; a fan from the centroid is right for the rectangles
-            // and arches templates are made of, and harmless for the rest (a thumbnail).
-            ImVec2 c(0, 0);
-            for (const ImVec2& p : pts) c = ImVec2(c.x + p.x / float(pts.size()), c.y + p.y / float(pts.size()));
-            for (std::size_t i = 0; i < pts.size(); ++i) dl->AddTriangleFilled(c, pts[i], pts[(i + 1) % pts.size()], fill);
-        }
+        // ImGui fills convex polygons only: right for the rectangles and arches templates are made
+        // of; a concave hole face is filled approximately (a thumbnail, an overlay).
+        if (mesh.isHoleFace(f)) dl->AddConvexPolyFilled(pts.data(), static_cast<int>(pts.size()), fill);
         dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), colour, ImDrawFlags_Closed, 1.5f);
         if (pointInPolygon(pts, mouse)) hovered = static_cast<int>(f);
     }
@@ -751,11 +747,7 @@ void TemplateStudio::facadeOverlay() {
                 pts.clear();
                 for (int v : m.faces[fc].vertices) pts.push_back(screen(m.vertices[static_cast<std::size_t>(v)]));
                 if (pts.size() < 3) continue;
-                if (m.isHoleFace(fc)) {
-                    ImVec2 c(0, 0);
-                    for (const ImVec2& p : pts) c = ImVec2(c.x + p.x / float(pts.size()), c.y + p.y / float(pts.size()));
-                    for (std::size_t i = 0; i < pts.size(); ++i) dl->AddTriangleFilled(c, pts[i], pts[(i + 1) % pts.size()], fill);
-                }
+                if (m.isHoleFace(fc)) dl->AddConvexPolyFilled(pts.data(), static_cast<int>(pts.size()), fill);
                 dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), line, ImDrawFlags_Closed, 2.0f);
                 hovered = hovered || (mouseInView && pointInPolygon(pts, mouse));
             }
@@ -781,6 +773,7 @@ void TemplateStudio::sculptDepthBar() {
     if (!view) return;
     const render::ViewRect r = m_studio.layout().secondary;
     ImGui::SetNextWindowPos(ImVec2(float(r.x + 6), float(r.y + 6)));
+    ImGui::SetNextWindowSizeConstraints(ImVec2(0, 0), ImVec2(float(std::max(60, r.width - 12)), 80.0f));
     ImGui::SetNextWindowBgAlpha(0.75f);
     ImGui::Begin("##sculptbar", nullptr,
                  ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings |
