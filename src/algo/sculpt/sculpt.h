@@ -3,11 +3,12 @@
 // Wang 2017, Section 4.4, Algorithm 1), and the mesh checks every sculpted result must pass.
 //
 // Two exact-predicate paths, both in the coarse mesh's coordinates (the result keeps its origin):
-//  * fast: CGAL Polygon_mesh_processing corefinement (Epick: exact predicates, intersection points
-//    rounded to double). The boxes are applied in STAGES: stage k = the k-th codes of all faces of
-//    all elements; within a stage the difference boxes form one operand and the union boxes another
-//    (a stage's boxes that touch each other are split over several operands, since one operand must
-//    be a 2-manifold without self-contact). This equals Algorithm 1's sequential order because
+//  * fast: CGAL Polygon_mesh_processing corefinement on Epeck (exact constructions, the result
+//    rounded to double once; Epick, which rounds every stage, via exactConstructions = false).
+//    The boxes are applied in STAGES: stage k = the k-th codes of all faces of all elements;
+//    within a stage the difference boxes form one operand and the union boxes another (a stage's
+//    boxes that touch each other are split over several operands, since one operand must be a
+//    2-manifold without self-contact). This equals Algorithm 1's sequential order because
 //    (a) the order of the codes of one face is kept (code k in stage k), and (b) two regularised
 //    booleans with boxes X, Y commute when X and Y have the same op, or when their interiors are
 //    disjoint. Boxes of different faces with different ops whose interiors may meet (a conservative
