@@ -273,12 +273,12 @@ TEST(ScanRegistration, ViewDrawsPicksAndSelectsTheRegisteredCloud) {
     o.offerRecovery = false;
     o.enableAutosave = false;
     Studio st(o);
-    st.initGraphics(900, 700, false);
+    st.initGraphics(1600, 700, false);  // the scan view gets half of the central area
     ASSERT_TRUE(st.openFile(dir.file("grid.ply")));
     auto* view = dynamic_cast<ScanView*>(st.view("Scan"));
     ASSERT_NE(view, nullptr);
     st.renderOffscreen(2);
-    view->camera().presetTop(shift + glm::dvec3(-1.0, -1.0, 0.0), shift + glm::dvec3(8.0, 8.0, 1.0));
+    view->camera().presetTop(shift + glm::dvec3(-1.0, -1.0, 0.0), shift + glm::dvec3(8.0, 3.0, 1.0));
     // Nudge 5 m east and 0.5 m up by the gizmo's step: two undo steps.
     view->setNudgeStep(5.0, 0.5);
     ASSERT_TRUE(view->nudge(NudgeAxis::X, +1));
@@ -298,8 +298,18 @@ TEST(ScanRegistration, ViewDrawsPicksAndSelectsTheRegisteredCloud) {
         p.height = r.height;
         glm::dvec2 px;
         EXPECT_TRUE(p.project(world, px));
+        EXPECT_TRUE(px.x >= 0 && px.y >= 0 && px.x < r.width && px.y < r.height) << "inside the view";
         return px + glm::dvec2(r.x, r.y);
     };
+    // Drawn where it was moved to (the model matrix), nothing left where it was.
+    const ImageRgb8 img = st.renderOffscreen(1);
+    const auto rgb = [&](const glm::dvec2& px) {
+        const std::size_t k = 3 * (static_cast<std::size_t>(std::lround(px.y)) * img.width + static_cast<std::size_t>(std::lround(px.x)));
+        return glm::ivec3(img.data[k], img.data[k + 1], img.data[k + 2]);
+    };
+    const glm::ivec3 background = rgb(pixel(shift + glm::dvec3(3.55, 1.0, 0.0)));  // same row: the background is a gradient
+    EXPECT_EQ(rgb(pixel(shift + glm::dvec3(0.5, 1.0, 0.0))), background) << "the grid's old place is empty";
+    EXPECT_NE(rgb(pixel(shift + glm::dvec3(5.5, 1.0, 0.5))), background) << "the grid is drawn at its new place";
     // The post is picked where it is shown (moved), and reported at its moved position.
     const glm::dvec2 post = pixel(shift + glm::dvec3(6.0, 1.0, 1.5));
     auto pick = view->pickAtWindow(post.x, post.y);
