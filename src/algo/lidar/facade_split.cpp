@@ -348,7 +348,7 @@ FacadeGrid splitFacade(const std::vector<glm::dvec2>& points, double width, doub
         for (int start = 0; start < ec * er; ++start) {
             if (comp[start] != -1) continue;
             const int id = static_cast<int>(bigComp.size());
-            bool border = false;
+            bool border = false, bottom = false;
             long cells = 0;
             stack.assign(1, start);
             comp[start] = id;
@@ -357,7 +357,8 @@ FacadeGrid splitFacade(const std::vector<glm::dvec2>& points, double width, doub
                 stack.pop_back();
                 ++cells;
                 const int x = k % ec, y = k / ec;
-                border = border || x == 0 || y == 0 || x == ec - 1 || y == er - 1;
+                border = border || x == 0 || x == ec - 1 || y == er - 1 || (y == 0 && !p.groundOpenings);
+                bottom = bottom || y == 0;
                 const int nb[4][2] = {{x - 1, y}, {x + 1, y}, {x, y - 1}, {x, y + 1}};
                 for (const auto& n : nb) {
                     if (n[0] < 0 || n[1] < 0 || n[0] >= ec || n[1] >= er) continue;
@@ -368,6 +369,7 @@ FacadeGrid splitFacade(const std::vector<glm::dvec2>& points, double width, doub
                     }
                 }
             }
+            (void)bottom;  // with groundOpenings a region reaching only the bottom edge is judged by its area
             bigComp.push_back(border || static_cast<double>(cells) * ecell * ecell > p.maxHoleArea);
         }
     }
@@ -407,21 +409,30 @@ FacadeGrid splitFacade(const std::vector<glm::dvec2>& points, double width, doub
         std::vector<double> cand = g.functions.minima;
         auto value = [&](double y) { return g.functions.horizontal[static_cast<std::size_t>(std::lround(y / p.sampleStep))]; };
         std::stable_sort(cand.begin(), cand.end(), [&](double a, double b) { return value(a) < value(b); });
-        for (double y : cand) {
+        std::vector<double> hist(ny, 0.0);
+        for (double y : ys) {
+            const long k = std::lround(y / p.sampleStep);
+            if (k >= 0 && k < static_cast<long>(ny)) hist[static_cast<std::size_t>(k)] += 1.0;
+        }
+        const std::size_t radius = static_cast<std::size_t>(std::lround(p.h / 2 / p.sampleStep));
+        // Boundary points within alpha of a line: an opening's outline crossing the line always has one
+        // there (alpha-shape edges are shorter than 2 alpha, thinned points lie alpha/2 apart), a gap
+        // between rows of elements has none. Eq. 1 cannot tell a gap from the middle of an element
+        // taller than h, where only the element's side edges fall inside the window and F dips too.
+        std::vector<double> prefix(ny + 1, 0.0);
+        for (std::size_t k = 0; k < ny; ++k) prefix[k + 1] = prefix[k] + hist[k];
+        auto crossings = [&](double y) {
+            const long a = std::max(0L, std::lround((y - g.alpha) / p.sampleStep)), b = std::min(static_cast<long>(ny), std::lround((y + g.alpha) / p.sampleStep) + 1);
+            return a < b ? prefix[static_cast<std::size_t>(b)] - prefix[static_cast<std::size_t>(a)] : 0.0;
+        };
+        for (double y0 : cand) {
+            // The line where it will be (the gap's middle), then the 2 m rule on that position.
+            const double y = p.gapCentre ? gapCentre(hist, static_cast<std::size_t>(std::lround(y0 / p.sampleStep)), radius, p.gapFraction, 0.0, p.sampleStep) : y0;
             if (y < p.minFloorHeight || height - y < p.minFloorHeight) continue;
+            if (p.maxLineCrossings >= 0 && crossings(y) > p.maxLineCrossings) continue;
             bool ok = true;
             for (double k : g.floorLines) ok = ok && std::abs(k - y) >= p.minFloorHeight;
             if (ok) g.floorLines.push_back(y);
-        }
-        if (p.gapCentre) {
-            std::vector<double> hist(ny, 0.0);
-            for (double y : ys) {
-                const long k = std::lround(y / p.sampleStep);
-                if (k >= 0 && k < static_cast<long>(ny)) hist[static_cast<std::size_t>(k)] += 1.0;
-            }
-            const std::size_t radius = static_cast<std::size_t>(std::lround(p.h / 2 / p.sampleStep));
-            for (double& y : g.floorLines)
-                y = gapCentre(hist, static_cast<std::size_t>(std::lround(y / p.sampleStep)), radius, p.gapFraction, 0.0, p.sampleStep);
         }
         std::sort(g.floorLines.begin(), g.floorLines.end());
     }

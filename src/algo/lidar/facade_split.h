@@ -59,6 +59,14 @@ struct SplitParams {
     /// an element would lie wholly in the unseen stretch). false = off.
     bool completeColumns = true;
     double gapFraction = 0.05;
+    /// A floor line may have at most this many boundary points within alpha of it (stray points of a
+    /// sparse or noisy wall); more means it cuts through openings — the middle of a window taller than
+    /// h, where Eq. 1 dips as well (NUIST building 1: 3 m shop windows, h = 2 m). −1 = off (the paper).
+    double maxLineCrossings = 2;
+    /// An empty region that reaches only the wall's bottom edge and is smaller than maxHoleArea is an
+    /// opening down to the ground (a door, a shop entrance), not outside the wall: its outline counts.
+    /// false: any region touching the wall rectangle's border is outside (shadow).
+    bool groundOpenings = false;
 };
 
 /// A detected opening (window or door) of a tile: the bounding box of the tile's boundary cluster.
