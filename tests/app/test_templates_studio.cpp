@@ -17,6 +17,7 @@
 
 #include <sys/wait.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -276,4 +277,50 @@ TEST(TemplateStudio, ScriptedEnhanceThroughTheBinary) {
     EXPECT_EQ(doc->templates().size(), 2u);
     EXPECT_GT(placedCount(*doc), 10u);
     EXPECT_TRUE(std::filesystem::exists(dir.file("detailed.obj")));
+}
+
+// The facility on its own: a finished job hands over its apply exactly once, a cancelled one
+// (checkCancelled) and a failed one (its message) hand over nothing, one job at a time.
+TEST(BackgroundTasks, FinishCancelFailAndOneAtATime) {
+    BackgroundTasks t;
+    int applied = 0;
+    t.start("sum", [&](TaskProgress& p) -> TaskApply {
+        p.report(0.5, "half");
+        return [&applied](Session&) { ++applied; };
+    });
+    EXPECT_THROW(t.start("second", [](TaskProgress&) -> TaskApply { return {}; }), InvalidStateError);
+    t.wait();
+    auto out = t.poll();
+    ASSERT_TRUE(out);
+    EXPECT_EQ(out->status, TaskOutcome::Status::Finished);
+    Session s;
+    out->apply(s);
+    EXPECT_EQ(applied, 1);
+    EXPECT_FALSE(t.poll());
+    EXPECT_FALSE(t.busy());
+
+    std::atomic<bool> looping{false};
+    t.start("loop", [&](TaskProgress& p) -> TaskApply {
+        for (;;) {
+            looping = true;
+            p.checkCancelled();
+            std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        }
+    });
+    while (!looping) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    EXPECT_TRUE(t.running());
+    t.cancel();
+    t.wait();
+    out = t.poll();
+    ASSERT_TRUE(out);
+    EXPECT_EQ(out->status, TaskOutcome::Status::Cancelled);
+    EXPECT_FALSE(out->apply);
+
+    t.start("broken", [](TaskProgress&) -> TaskApply { throw InvalidArgumentError("scan.ply: no wall"); });
+    t.wait();
+    out = t.poll();
+    ASSERT_TRUE(out);
+    EXPECT_EQ(out->status, TaskOutcome::Status::Failed);
+    EXPECT_EQ(out->error, "scan.ply: no wall");
+    EXPECT_EQ(t.started(), 3);
 }
