@@ -70,7 +70,7 @@ void sculptPreviewBench(int frames) {
         for (int i = 0; i < n; ++i) elements.push_back({window, frame, {1.3 + 2.0 * (i % cols), 1.6 + 3.0 * (i / cols)}, 1.0});
         using Clock = std::chrono::steady_clock;
         auto ms = [](Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); };
-        double build = 1e300, update = 1e300, upload = 1e300, draw = 1e300;
+        double build = 1e300, update = 1e300, upload = 1e300, tri = 1e300, draw = 1e300;
         std::unique_ptr<sculpt::SculptPreview> preview;
         for (int r = 0; r < 3; ++r) {
             const auto t0 = Clock::now();
@@ -90,6 +90,7 @@ void sculptPreviewBench(int frames) {
             update = std::min(update, ms(t0));
             renderer.setMesh(preview->mesh(), std::uint64_t(i) + 1);
             upload = std::min(upload, renderer.lastUploadMs());
+            tri = std::min(tri, renderer.lastTriangulateMs());
             target.bind();
             render::beginView({0, 0, 800, 600}, 600, {0.2f, 0.22f, 0.26f, 1.0f});
             t0 = Clock::now();
@@ -99,8 +100,8 @@ void sculptPreviewBench(int frames) {
             render::endView();
         }
         std::printf("sculpt preview, %4d elements (%6zu triangles): full build %7.2f ms | drag step: depth update %6.2f ms + triangulate/upload %6.2f ms "
-                    "= %6.2f ms (target < 100) | draw 800x600 %7.2f ms\n",
-                    n, renderer.triangleCount(), build, update, upload, update + upload, draw);
+                    "= %6.2f ms (target < 100; of the upload %.2f ms CPU triangulation) | draw 800x600 %7.2f ms\n",
+                    n, renderer.triangleCount(), build, update, upload, update + upload, tri, draw);
     }
 }
 

@@ -129,6 +129,7 @@ bool MeshPreviewRenderer::setMesh(const Mesh& mesh, std::uint64_t version) {
     tris.reserve(mesh.faces.size() * 6);
     appendMeshTriangles(mesh, centre, tris);
     appendMeshEdges(mesh, centre, edges);
+    m_lastTriangulateMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     m_triangles.upload(tris, Primitive::Triangles);
     m_edges.upload(edges, Primitive::Lines);
     ++m_uploads;

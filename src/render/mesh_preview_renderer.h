@@ -40,6 +40,7 @@ public:
     std::size_t triangleCount() const { return m_triangles.vertexCount() / 3; }
     bool hasMesh() const { return m_hasMesh; }
     double lastUploadMs() const { return m_lastUploadMs; }  // triangulation + upload of the last setMesh
+    double lastTriangulateMs() const { return m_lastTriangulateMs; }  // its CPU part (triangles + edges)
     std::size_t uploads() const { return m_uploads; }
 
 private:
@@ -50,6 +51,7 @@ private:
     glm::dvec3 m_lo{0.0}, m_hi{0.0};
     bool m_hasMesh = false;
     double m_lastUploadMs = 0.0;
+    double m_lastTriangulateMs = 0.0;
     std::size_t m_uploads = 0;
 };
 
