@@ -4,6 +4,7 @@
 
 #include "algo/algo_actions.h"
 #include "algo/lidar/lidar_pipeline.h"
+#include "algo/lidar/plane_segmentation.h"
 #include "algo/lidar/wall_mapping.h"
 #include "algo/synth/ground_truth.h"
 #include "model/error.h"
@@ -12,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 
 using namespace fenestra;
@@ -114,4 +116,50 @@ TEST(LidarActions, FacadeSplitAndResplitAreSingleUndoSteps) {
     s.undoStack().undo();
     EXPECT_EQ(canonicalDump(s.document()), afterSplit);
     std::filesystem::remove_all(dir);
+}
+
+// ---- plane segmentation: both methods against the scanner's labels --------------------------------
+
+TEST(LidarSegmentation, BothMethodsRecoverTheLabelledWall) {
+    const auto sc = scan();
+    const PointCloud& c = sc.scan.cloud;
+    const ScalarField* cls = c.scalar("class");
+    const ScalarField* wall = c.scalar("wall");
+    ASSERT_TRUE(cls && wall);
+    std::vector<std::uint32_t> truth;
+    for (std::uint32_t i = 0; i < c.size(); ++i)
+        if (cls->values[i] == 0.0f && wall->values[i] == 0.0f) truth.push_back(i);
+    // Wall 0 of the building frame: the plane y = 0, normal −y (the scanner is in front, y < 0).
+    for (SegmentationMethod m : {SegmentationMethod::Ransac, SegmentationMethod::RegionGrowing}) {
+        PlaneSegmentationParams p;
+        p.method = m;
+        const auto segs = detectVerticalPlanes(c, p);
+        const SegmentationScore s = scoreSegmentation(c, segs, glm::dvec3(0, -1, 0), -glm::dot(glm::dvec3(0, -1, 0), -c.origin), truth);
+        std::printf("[ lidar    ] %s: recall %.3f purity %.3f normal %.3f deg offset %.4f m\n", toString(m), s.assignedShare, s.purity, s.normalErrorDeg,
+                    s.offsetError);
+        EXPECT_EQ(s.segment, 0) << toString(m) << ": the wall is the largest segment";
+        EXPECT_GT(s.assignedShare, 0.97) << toString(m);
+        EXPECT_GT(s.purity, 0.95) << toString(m);
+        EXPECT_LT(s.normalErrorDeg, 0.5) << toString(m);
+        EXPECT_LT(s.offsetError, 0.02) << toString(m);
+    }
+    EXPECT_EQ(segmentationMethodFromString("region-growing"), SegmentationMethod::RegionGrowing);
+    EXPECT_EQ(segmentationMethodFromString(toString(SegmentationMethod::Ransac)), SegmentationMethod::Ransac);
+    EXPECT_THROW(segmentationMethodFromString("hough"), InvalidArgumentError);
+    PlaneSegmentationParams bad;
+    bad.method = SegmentationMethod::RegionGrowing;
+    bad.growAngleDeg = 0;
+    EXPECT_THROW(detectVerticalPlanes(c, bad), InvalidArgumentError);
+    EXPECT_THROW(detectVerticalPlanes(PointCloud{}, bad), InvalidArgumentError);
+}
+
+TEST(LidarSegmentation, RegionGrowingPipelineFindsEveryFloor) {
+    const auto sc = scan();
+    PipelineParams p;
+    p.segmentation.method = SegmentationMethod::RegionGrowing;
+    const PipelineResult r = runFacadeSplit(sc.scan.cloud, sc.coarse, p);
+    ASSERT_EQ(r.walls.size(), 1u);
+    EXPECT_EQ(r.segmentation, SegmentationMethod::RegionGrowing);
+    EXPECT_EQ(r.walls[0].grid.floors.size(), 5u);
+    EXPECT_EQ(r.walls[0].grid.columnLines.size(), 5u);
 }

@@ -392,4 +392,9 @@ TEST(LidarBundledSample, GivesTheTruthGrid) {
     std::printf("[ lidar    ] bundled sample: floor lines RMSD %.3f m, column lines RMSD %.3f m, %zu wall points\n", rf, rc, w.wall.points.size());
     EXPECT_LT(rf, 0.05);
     EXPECT_LT(rc, 0.05);
+    // The columns hidden on every floor come from completeColumns: without it they are lost.
+    PipelineParams plain;
+    plain.split.completeColumns = false;
+    const PipelineResult without = runFacadeSplit(cloud, mesh, plain);
+    EXPECT_LT(without.walls[0].grid.columnLines.size(), tc.size());
 }
