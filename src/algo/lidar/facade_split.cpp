@@ -348,7 +348,7 @@ FacadeGrid splitFacade(const std::vector<glm::dvec2>& points, double width, doub
         for (int start = 0; start < ec * er; ++start) {
             if (comp[start] != -1) continue;
             const int id = static_cast<int>(bigComp.size());
-            bool border = false, bottom = false;
+            bool border = false;
             long cells = 0;
             stack.assign(1, start);
             comp[start] = id;
@@ -357,8 +357,8 @@ FacadeGrid splitFacade(const std::vector<glm::dvec2>& points, double width, doub
                 stack.pop_back();
                 ++cells;
                 const int x = k % ec, y = k / ec;
+                // With groundOpenings a region reaching only the bottom edge is judged by its area.
                 border = border || x == 0 || x == ec - 1 || y == er - 1 || (y == 0 && !p.groundOpenings);
-                bottom = bottom || y == 0;
                 const int nb[4][2] = {{x - 1, y}, {x + 1, y}, {x, y - 1}, {x, y + 1}};
                 for (const auto& n : nb) {
                     if (n[0] < 0 || n[1] < 0 || n[0] >= ec || n[1] >= er) continue;
@@ -369,7 +369,6 @@ FacadeGrid splitFacade(const std::vector<glm::dvec2>& points, double width, doub
                     }
                 }
             }
-            (void)bottom;  // with groundOpenings a region reaching only the bottom edge is judged by its area
             bigComp.push_back(border || static_cast<double>(cells) * ecell * ecell > p.maxHoleArea);
         }
     }
