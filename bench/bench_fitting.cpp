@@ -2,6 +2,7 @@
 // measured on synthetic scans of a building with three window types (A 1.2 × 1.6 m, B 2.0 × 1.6 m,
 // C 1.2 × 2.2 m in the column pattern A B A C A B, five 3.2 m floors: 30 windows on wall 0), scanned
 // with range noise σ = 0, 0.05, 0.075, 0.1 m (the paper's Fig. 22 levels). Per σ it prints:
+//   - the right template per cell (the paper) against the joint choice over groups of equal cells;
 //   - the share of windows given the right template, with the library of the 3 true templates and
 //     with the 39-template library (each true template plus its ×0.8, ×0.9, ×1.1, ×1.2 variants in
 //     width, height and both), for EF as in the paper (a sum) and normalised per point / per perimeter;
@@ -24,6 +25,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <cmath>
@@ -239,6 +241,51 @@ int main(int argc, char** argv) {
     for (double s : sigmas) scans.push_back(scanAndSplit(s, points));
     const std::vector<CodedPlanarMesh> lib3 = trueLibrary(), lib39 = fullLibrary();
 
+    std::printf("\nTemplate choice (FittingParams::choice), right of 30, per-point EF, lambda %.2f: per cell (the paper) | joint over\n"
+                "groups of equal cells (column: same column and box size within 0.2 m; size: box size only); groups = number formed\n",
+                lambda);
+    std::printf("%-6s | %-30s | %-30s\n", "sigma", "3 templates: cell/column/size", "39 templates: cell/column/size");
+    for (const Scan& sc : scans) {
+        std::printf("%-6.3f |", sc.sigma);
+        int groups[2] = {0, 0};
+        for (const auto* lib : {&lib3, &lib39}) {
+            for (TemplateChoice c : {TemplateChoice::PerCell, TemplateChoice::ColumnGroups, TemplateChoice::SizeGroups}) {
+                FittingParams fp;
+                fp.lambda = lambda;
+                fp.choice = c;
+                const auto ps = fitTemplates(sc.wall.grid, *lib, fp);
+                int g = 0;
+                for (const auto& p : ps) g = std::max(g, p.group + 1);
+                if (lib == &lib39 && c != TemplateChoice::PerCell) groups[c == TemplateChoice::SizeGroups] = g;
+                std::printf(" %8d", score(sc, ps, *lib).right);
+            }
+            std::printf("   |");
+        }
+        std::printf(" groups (39): column %d, size %d\n", groups[0], groups[1]);
+    }
+
+    std::printf("\nJoint choice, 39 templates: right of 30 (groups formed) against groupSizeTolerance t, metres\n%-6s", "sigma");
+    const double tols[] = {0.05, 0.1, 0.2, 0.3};
+    for (const char* kind : {"column", "size"})
+        for (double t : tols) std::printf(" %s t=%-4.2f", kind, t);
+    std::printf("\n");
+    for (const Scan& sc : scans) {
+        std::printf("%-6.3f", sc.sigma);
+        for (TemplateChoice c : {TemplateChoice::ColumnGroups, TemplateChoice::SizeGroups})
+            for (double t : tols) {
+                FittingParams fp;
+                fp.lambda = lambda;
+                fp.choice = c;
+                fp.groupSizeTolerance = t;
+                const auto ps = fitTemplates(sc.wall.grid, lib39, fp);
+                int g = 0;
+                for (const auto& p : ps) g = std::max(g, p.group + 1);
+                std::printf(" %*d (%2d)", c == TemplateChoice::SizeGroups ? 6 : 8, score(sc, ps, lib39).right, g);
+            }
+        std::printf("\n");
+    }
+
+    std::printf("\nThe tables below use the default choice (%s).\n", toString(FittingParams{}.choice));
     std::printf("\nRight template (windows of 30), lambda %.2f; off = boundaryOffset 0 (the paper), else half the point spacing\n", lambda);
     std::printf("%-6s %-8s | %-22s | %-22s | %-22s\n", "sigma", "spacing", "3 templates: paper/pt/per", "39 templates: paper/pt/per",
                 "39, offset off: paper/pt/per");

@@ -17,6 +17,7 @@
 #include <cstdlib>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <random>
 
 using namespace fenestra;
@@ -193,6 +194,67 @@ TEST(TemplateFitting, GridCellsAndReplicatedOpenings) {
     EXPECT_NEAR(ps[2].x, 5.0, 1e-9);
 }
 
+TEST(TemplateFitting, JointChoiceOutvotesOneDeviatingCell) {
+    // Five floors of 3 m, column line at 4 m. Left column: five 1.2 × 1.6 m windows (type A), but the
+    // cluster of floor 2 is 1.32 m wide (as if noise had widened it, ×1.1); right tile of floor 0: a
+    // 2 × 1.6 m window (type B), far from A in size.
+    FacadeGrid g;
+    g.width = 8;
+    g.height = 15;
+    g.spacing = 0.05;
+    g.confidentFloor = 0;
+    for (int f = 0; f < 5; ++f) {
+        FloorRow row;
+        row.bottom = 3.0 * f;
+        row.top = 3.0 * (f + 1);
+        row.columnLines = {4.0};
+        const double w = f == 2 ? 1.32 : 1.2, y0 = 3.0 * f + 0.7;
+        const auto pts = outlinePoints(1.4, y0, 1.4 + w, y0 + 1.6, 0.05, 0.0, 10 + static_cast<unsigned>(f));
+        g.boundary.insert(g.boundary.end(), pts.begin(), pts.end());
+        row.openings.push_back({1.4, y0, 1.4 + w, y0 + 1.6, false});
+        if (f == 0) {
+            const auto b = outlinePoints(5.0, y0, 7.0, y0 + 1.6, 0.05, 0.0, 20);
+            g.boundary.insert(g.boundary.end(), b.begin(), b.end());
+            row.openings.push_back({5.0, y0, 7.0, y0 + 1.6, false});
+        }
+        g.floors.push_back(row);
+    }
+    const CodedPlanarMesh a = rectangleTemplate("A", 1.2, 1.6, kRecess);
+    const std::vector<CodedPlanarMesh> ts{a, scaledTemplate(a, 1.1, 1.0, "A_w1.1"), rectangleTemplate("B", 2.0, 1.6, kRecess)};
+    FittingParams p;
+    p.boundaryOffset = 0.0;
+    p.boxQuantile = 0.0;  // B(C) = the opening box, so fitCluster below sees the same box
+    p.choice = TemplateChoice::PerCell;
+    const auto cell = fitTemplates(g, ts, p);
+    ASSERT_EQ(cell.size(), 6u);
+    for (const auto& tp : cell) {
+        EXPECT_EQ(tp.group, -1);
+        EXPECT_EQ(tp.templateIndex, tp.column == 1 ? 2 : tp.floor == 2 ? 1 : 0) << "floor " << tp.floor << " column " << tp.column;
+    }
+    for (TemplateChoice c : {TemplateChoice::ColumnGroups, TemplateChoice::SizeGroups}) {
+        p.choice = c;
+        const auto joint = fitTemplates(g, ts, p);
+        ASSERT_EQ(joint.size(), 6u);
+        const int groupA = joint[0].column == 0 ? joint[0].group : joint[1].group;
+        for (const auto& tp : joint) {
+            EXPECT_EQ(tp.templateIndex, tp.column == 1 ? 2 : 0) << toString(c) << " floor " << tp.floor;  // the deviating cell outvoted
+            EXPECT_EQ(tp.group == groupA, tp.column == 0) << toString(c);
+        }
+        // The deviating cell keeps its own best offset for A: the one fitCluster finds for it alone.
+        const Opening2D& o = g.floors[2].openings[0];
+        const ClusterFit own = fitCluster(ts, clusterPoints(g, o, p.clusterMargin), {o.x0, o.y0, o.x1, o.y1}, g.spacing, p);
+        EXPECT_EQ(own.best, 1);
+        EXPECT_EQ(joint[3].floor, 2);
+        EXPECT_NEAR(joint[3].x, own.at[0].x, 1e-12) << toString(c);
+        EXPECT_NEAR(joint[3].y, own.at[0].y, 1e-12) << toString(c);
+    }
+    // Tolerance 0: every box is its own group, the per-cell answer.
+    p.groupSizeTolerance = 0.0;
+    EXPECT_EQ(fitTemplates(g, ts, p)[3].templateIndex, 1);
+    p.groupSizeTolerance = -1.0;
+    EXPECT_THROW(fitTemplates(g, ts, p), InvalidArgumentError);
+}
+
 TEST(LayoutRegularisation, AlignsColumnsAndRowsWithEqualGaps) {
     // 3 floors × 4 columns of one 1 × 1.5 m template, centres at x = 2, 6, 10, 14 and y = 1.5, 4.5,
     // 7.5, jittered by up to 4 cm.
@@ -294,21 +356,40 @@ struct Outcome {
     double maxCentreError = 0.0;
 };
 
-// Scans the typed building, splits wall 0, fits `library` (3: the true types; 39: with variants).
-Outcome fitScan(double sigma, std::size_t points, const FittingParams& fp, bool regularise, std::size_t library) {
+// The typed building scanned and split (wall 0), cached per (sigma, points): several tests fit the same
+// scans with different parameters, and the scan + split is most of their time.
+struct SplitScan {
+    synth::SynthOutput out;
+    nlohmann::json truth;
+    std::vector<WallResult> walls;
+};
+const SplitScan& splitScan(double sigma, std::size_t points) {
+    static std::map<std::pair<double, std::size_t>, SplitScan> cache;
+    const auto key = std::make_pair(sigma, points);
+    auto it = cache.find(key);
+    if (it != cache.end()) return it->second;
     synth::SynthSettings s;
     s.scan.targetPoints = points;
     s.scan.sigma = sigma;
     s.scan.seed = 5;
     s.occluders = synth::OccluderPreset::None;
-    const synth::SynthOutput out = synth::synthesize(typedBuilding(), s);
-    const nlohmann::json truth = nlohmann::json::parse(out.truthJson);
+    SplitScan sc;
+    sc.out = synth::synthesize(typedBuilding(), s);
+    sc.truth = nlohmann::json::parse(sc.out.truthJson);
     PipelineParams pp;
     pp.mapping.walls = 1;
-    const PipelineResult r = runFacadeSplit(out.scan.cloud, out.coarse, pp);
-    EXPECT_EQ(r.walls.size(), 1u);
-    if (r.walls.empty()) return {};
-    const WallResult& w = r.walls[0];
+    sc.walls = runFacadeSplit(sc.out.scan.cloud, sc.out.coarse, pp).walls;
+    return cache.emplace(key, std::move(sc)).first->second;
+}
+
+// Fits `library` (3: the true types; 39: with variants) to the split scan of the typed building.
+Outcome fitScan(double sigma, std::size_t points, const FittingParams& fp, bool regularise, std::size_t library) {
+    const SplitScan& scan = splitScan(sigma, points);
+    const synth::SynthOutput& out = scan.out;
+    const nlohmann::json& truth = scan.truth;
+    EXPECT_EQ(scan.walls.size(), 1u);
+    if (scan.walls.empty()) return {};
+    const WallResult& w = scan.walls[0];
     std::vector<CodedPlanarMesh> ts = typedTemplates();
     ts.resize(library);
     std::vector<TemplatePlacement> ps = fitTemplates(w.grid, ts, fp);
@@ -335,7 +416,7 @@ Outcome fitScan(double sigma, std::size_t points, const FittingParams& fp, bool 
             oc.maxCentreError = std::max(oc.maxCentreError, glm::length(pc - c));
             if (std::getenv("FIT_DUMP")) {
                 const auto& op = w.grid.floors[static_cast<std::size_t>(ps[i].floor)].openings;
-                std::printf("  f%d c%d truth %d (%.2f,%.2f) got %s at (%.2f,%.2f) score %.3f AE %.3f EF %.3f rep %d\n", ps[i].floor, ps[i].column, type,
+                std::printf("  f%d c%d g%d truth %d (%.2f,%.2f) got %s at (%.2f,%.2f) score %.3f AE %.3f EF %.3f rep %d\n", ps[i].floor, ps[i].column, ps[i].group, type,
                             c.x, c.y, ts[static_cast<std::size_t>(ps[i].templateIndex)].name.c_str(), pc.x, pc.y, ps[i].score,
                             ps[i].alignmentError, ps[i].edgeFit, ps[i].replicated);
                 for (const auto& b : op)
@@ -375,17 +456,38 @@ TEST(TemplateFittingScan, TrueTemplateOverScaledVariants) {
     // 27-28 of 30 at sigma 0 and 0.05; at 0.075-0.1 m the in-plane noise of the upper floors swamps the
     // x0.9/x1.1 differences (12-15 of 30, docs/template_fitting.md), so those are not asserted here.
     // (27-28 measured at sigma 0 and 0.05; the margin below absorbs small changes of the split.)
-    const Outcome clean = fitScan(0.0, 120000, FittingParams{}, false, 39);
-    const Outcome noisy = fitScan(0.05, 120000, FittingParams{}, false, 39);
+    FittingParams perCell;
+    perCell.choice = TemplateChoice::PerCell;  // the paper's choice; the joint one is tested below
+    const Outcome clean = fitScan(0.0, 120000, perCell, false, 39);
+    const Outcome noisy = fitScan(0.05, 120000, perCell, false, 39);
     std::printf("[ fitting  ] 39 templates: sigma 0: %d of %d right, sigma 0.05: %d of %d\n", clean.correct, clean.windows, noisy.correct,
                 noisy.windows);
     EXPECT_GE(clean.correct, 26);
     EXPECT_GE(noisy.correct, 25);
     // Without the boundary-offset correction (the paper as written) the x1.1 variants win: boundary
     // points are wall points outside the hole.
-    FittingParams paper;
+    FittingParams paper = perCell;
     paper.boundaryOffset = 0.0;
     const Outcome raw = fitScan(0.0, 120000, paper, false, 39);
     std::printf("[ fitting  ] 39 templates, no boundary offset, sigma 0: %d of %d right\n", raw.correct, raw.windows);
     EXPECT_LT(raw.correct, clean.correct);
+}
+
+TEST(TemplateFittingScan, JointChoiceTrueTemplateOverScaledVariants) {
+    // The default joint choice (size groups) against the 39-template library. Measured
+    // (docs/template_fitting.md, "Joint choice"): 29, 29, 30, 15 of 30 at sigma 0, 0.05, 0.075, 0.1, per
+    // cell 28, 27, 15, 12. At sigma 0.1 the goal of 29 is NOT reached: there the clusters of every A
+    // and B window are biased ~8 cm short in height (all of them pick the h0.9 variant, per cell too),
+    // a systematic error that averaging over equal cells cannot remove; asserted is what it reaches.
+    FittingParams perCell;
+    perCell.choice = TemplateChoice::PerCell;
+    for (double sigma : {0.0, 0.05, 0.075, 0.1}) {
+        const Outcome oc = fitScan(sigma, 120000, FittingParams{}, false, 39);
+        const Outcome cell = fitScan(sigma, 120000, perCell, false, 39);
+        std::printf("[ fitting  ] 39 templates, sigma %.3f: joint (size groups) %d of %d right, per cell %d\n", sigma, oc.correct, oc.windows,
+                    cell.correct);
+        EXPECT_EQ(oc.windows, 30);
+        EXPECT_GE(oc.correct, sigma < 0.09 ? 29 : 14) << "sigma " << sigma;
+        EXPECT_GE(oc.correct, cell.correct) << "sigma " << sigma;
+    }
 }

@@ -20,6 +20,15 @@ const char* toString(EdgeFitNorm n) {
     return "?";
 }
 
+const char* toString(TemplateChoice c) {
+    switch (c) {
+        case TemplateChoice::PerCell: return "per-cell";
+        case TemplateChoice::ColumnGroups: return "column-groups";
+        case TemplateChoice::SizeGroups: return "size-groups";
+    }
+    return "?";
+}
+
 namespace {
 
 struct Segment {
@@ -122,6 +131,10 @@ void checkParams(const FittingParams& p) {
     if (!(p.boxQuantile >= 0.0 && p.boxQuantile < 0.5)) throw InvalidArgumentError("template fitting: boxQuantile must be in [0, 0.5)");
     if (!std::isfinite(p.boundaryOffset)) throw InvalidArgumentError("template fitting: boundaryOffset must be finite");
     if (!(p.clusterMargin >= 0.0)) throw InvalidArgumentError("template fitting: clusterMargin must be >= 0 metres");
+    if (!(p.groupSizeTolerance >= 0.0) || !std::isfinite(p.groupSizeTolerance))
+        throw InvalidArgumentError("template fitting: groupSizeTolerance must be >= 0 metres");
+    if (!(p.groupColumnTolerance >= 0.0) || !std::isfinite(p.groupColumnTolerance))
+        throw InvalidArgumentError("template fitting: groupColumnTolerance must be >= 0 metres");
 }
 
 double boundaryOffsetFor(const FittingParams& p, double spacing) { return p.boundaryOffset < 0.0 ? 0.5 * spacing : p.boundaryOffset; }
@@ -252,22 +265,42 @@ std::vector<TemplatePlacement> fitTemplates(const FacadeGrid& grid, const std::v
     // The confident floor's fits by column, for the replicated openings.
     std::vector<std::pair<int, std::pair<TemplatePlacement, Opening2D>>> confident;
 
-    auto fitOne = [&](int fi, int column, const Opening2D& o) {
+    // One fitted cell: its cluster box and every template's best placement and score.
+    struct Cell {
+        int floor = 0, column = 0;
+        const Opening2D* opening = nullptr;
+        Box2 box;
+        ClusterFit fit;
+        int chosen = -1, group = -1;
+    };
+    auto fitCell = [&](int fi, int column, const Opening2D& o) {
         const std::vector<glm::dvec2> pts = clusterPoints(grid, o, params.clusterMargin);
-        const ClusterFit fit = fitPrepared(ts, pts, clusterBox(pts, o, params.boxQuantile), spacing, params);
+        const Box2 box = clusterBox(pts, o, params.boxQuantile);
+        Cell c;
+        c.floor = fi;
+        c.column = column;
+        c.opening = &o;
+        c.box = box;
+        c.fit = fitPrepared(ts, pts, box, spacing, params);
+        c.chosen = c.fit.best;
+        return c;
+    };
+    auto placementOf = [](const Cell& c) {
         TemplatePlacement tp;
-        tp.floor = fi;
-        tp.column = column;
-        tp.templateIndex = fit.best;
-        tp.x = fit.at[static_cast<std::size_t>(fit.best)].x;
-        tp.y = fit.at[static_cast<std::size_t>(fit.best)].y;
-        const FitScore& s = fit.score[static_cast<std::size_t>(fit.best)];
-        tp.score = s.score;
-        tp.alignmentError = s.alignmentError;
-        tp.edgeFit = s.edgeFit;
+        tp.floor = c.floor;
+        tp.column = c.column;
+        tp.templateIndex = c.chosen;
+        const auto m = static_cast<std::size_t>(c.chosen);
+        tp.x = c.fit.at[m].x;
+        tp.y = c.fit.at[m].y;
+        tp.score = c.fit.score[m].score;
+        tp.alignmentError = c.fit.score[m].alignmentError;
+        tp.edgeFit = c.fit.score[m].edgeFit;
+        tp.group = c.group;
         return tp;
     };
 
+    std::vector<Cell> cells;
     for (int fi = 0; fi < static_cast<int>(grid.floors.size()); ++fi) {
         const FloorRow& f = grid.floors[static_cast<std::size_t>(fi)];
         for (const Opening2D& o : f.openings) {
@@ -276,21 +309,62 @@ std::vector<TemplatePlacement> fitTemplates(const FacadeGrid& grid, const std::v
                 replicated.push_back({fi, column, &o});
                 continue;
             }
-            TemplatePlacement tp = fitOne(fi, column, o);
-            if (fi == grid.confidentFloor) confident.push_back({column, {tp, o}});
-            out.push_back(tp);
+            cells.push_back(fitCell(fi, column, o));
         }
+    }
+
+    if (params.choice != TemplateChoice::PerCell && !cells.empty()) {
+        // Groups of equal elements: single-linkage components of "boxes of about the same size (and,
+        // for ColumnGroups, in the same column)". The box, not the per-cell winner, decides, so a cell
+        // whose noise picked a ×1.1 variant still joins its column's group. Union-find over all pairs
+        // (a wall has tens of cells).
+        std::vector<int> parent(cells.size());
+        for (std::size_t i = 0; i < cells.size(); ++i) parent[i] = static_cast<int>(i);
+        auto root = [&](int i) {
+            while (parent[static_cast<std::size_t>(i)] != i) i = parent[static_cast<std::size_t>(i)];
+            return i;
+        };
+        const double st = params.groupSizeTolerance, ct = params.groupColumnTolerance;
+        for (std::size_t i = 0; i < cells.size(); ++i)
+            for (std::size_t j = i + 1; j < cells.size(); ++j) {
+                const Box2 &a = cells[i].box, &b = cells[j].box;
+                if (std::abs((a.x1 - a.x0) - (b.x1 - b.x0)) > st || std::abs((a.y1 - a.y0) - (b.y1 - b.y0)) > st) continue;
+                if (params.choice == TemplateChoice::ColumnGroups && std::abs(0.5 * (a.x0 + a.x1) - 0.5 * (b.x0 + b.x1)) > ct) continue;
+                parent[static_cast<std::size_t>(root(static_cast<int>(i)))] = root(static_cast<int>(j));
+            }
+        std::vector<int> groupOfRoot(cells.size(), -1);
+        int groups = 0;
+        for (std::size_t i = 0; i < cells.size(); ++i) {
+            int& g = groupOfRoot[static_cast<std::size_t>(root(static_cast<int>(i)))];
+            if (g < 0) g = groups++;
+            cells[i].group = g;
+        }
+        // Per group, the template with the lowest sum of its per-cell best scores.
+        std::vector<std::vector<double>> sum(static_cast<std::size_t>(groups), std::vector<double>(ts.size(), 0.0));
+        for (const Cell& c : cells)
+            for (std::size_t m = 0; m < ts.size(); ++m) sum[static_cast<std::size_t>(c.group)][m] += c.fit.score[m].score;
+        std::vector<int> chosen(static_cast<std::size_t>(groups), 0);
+        for (std::size_t g = 0; g < sum.size(); ++g)
+            chosen[g] = static_cast<int>(std::min_element(sum[g].begin(), sum[g].end()) - sum[g].begin());
+        for (Cell& c : cells) c.chosen = chosen[static_cast<std::size_t>(c.group)];
+    }
+
+    for (const Cell& c : cells) {
+        const TemplatePlacement tp = placementOf(c);
+        if (c.floor == grid.confidentFloor) confident.push_back({c.column, {tp, *c.opening}});
+        out.push_back(tp);
     }
     for (const Pending& r : replicated) {
         const auto it = std::find_if(confident.begin(), confident.end(), [&](const auto& c) { return c.first == r.column; });
         TemplatePlacement tp;
         if (it == confident.end()) {
-            tp = fitOne(r.floor, r.column, *r.opening);  // nothing to copy: fit what the split replicated
+            tp = placementOf(fitCell(r.floor, r.column, *r.opening));  // nothing to copy: fit what the split replicated (per cell)
         } else {
             tp = it->second.first;
             const Opening2D& co = it->second.second;
             tp.floor = r.floor;
             tp.column = r.column;
+            tp.group = -1;
             tp.x += 0.5 * (r.opening->x0 + r.opening->x1) - 0.5 * (co.x0 + co.x1);
             tp.y += 0.5 * (r.opening->y0 + r.opening->y1) - 0.5 * (co.y0 + co.y1);
         }

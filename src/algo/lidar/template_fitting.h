@@ -34,6 +34,14 @@ enum class EdgeFitNorm {
 };
 const char* toString(EdgeFitNorm n);
 
+/// How the template of a cell is chosen from the per-template best scores.
+enum class TemplateChoice {
+    PerCell,       // the paper: each cell takes its own lowest Fscore
+    ColumnGroups,  // joint: cells of one column with similar cluster boxes form a group (see below)
+    SizeGroups,    // joint: cells anywhere on the wall with similar cluster boxes form a group
+};
+const char* toString(TemplateChoice c);
+
 struct FittingParams {
     double lambda = 0.5;       // λ of Eq. 5, in [0, 1]
     double mu = 0.1;           // µ of Eq. 7, metres
@@ -55,6 +63,16 @@ struct FittingParams {
     /// paper (which then prefers the ×1.1 variant of a 1.2 m window on a 5 cm scan,
     /// docs/template_fitting.md). Placements are always of the template itself.
     double boundaryOffset = -1.0;
+    /// Joint choice (deviation, docs/template_fitting.md "Joint choice"): façades repeat their
+    /// elements, so per-cell noise is averaged out by choosing ONE template per group of equal cells:
+    /// the template m minimising Σ over the group's cells of that cell's best Fscore of m (each cell
+    /// keeps its own best offset for m). Two fitted (non-replicated) cells are linked when their
+    /// cluster boxes B(C) differ by at most `groupSizeTolerance` metres in width and in height and,
+    /// for ColumnGroups, their centres by at most `groupColumnTolerance` metres in x; groups are the
+    /// connected components (single linkage). Replicated openings still copy the confident floor.
+    TemplateChoice choice = TemplateChoice::SizeGroups;
+    double groupSizeTolerance = 0.2;   // metres; the 3 window types of the tests differ by >= 0.6 m
+    double groupColumnTolerance = 0.3; // metres
 };
 
 /// One assigned template.
@@ -67,6 +85,7 @@ struct TemplatePlacement {
     double alignmentError = 0.0; // AE at that placement
     double edgeFit = 0.0;        // EF at that placement, normalised as FittingParams::edgeFit says
     bool replicated = false;     // the opening was replicated: the confident floor's placement, translated
+    int group = -1;              // joint choice: index of the cell's group (cells sharing it got one template); -1 per cell / replicated
     friend bool operator==(const TemplatePlacement&, const TemplatePlacement&) = default;
 };
 
@@ -87,7 +106,8 @@ struct FitScore {
 /// centres (fitted directly when there is none). Tiles without an opening get nothing. Sorted by
 /// (floor, column). Throws InvalidArgumentError for no templates, an invalid template (validate),
 /// λ outside [0, 1], µ or searchStep not > 0, searchBox or clusterMargin < 0, boxQuantile outside
-/// [0, 0.5), a non-finite boundaryOffset, or more than 10^6 search positions.
+/// [0, 0.5), a non-finite boundaryOffset, a negative or non-finite group tolerance, or more than 10^6
+/// search positions.
 std::vector<TemplatePlacement> fitTemplates(const FacadeGrid& grid, const std::vector<CodedPlanarMesh>& templates, const FittingParams& params = {});
 
 // ---- the pieces, exposed for tests and the benchmark ------------------------------------------
