@@ -31,18 +31,12 @@ rm -f "$out/facade_sample.fenestra"
 "$cli" facade-split --scan "$root/assets/scans/scan.ply" --mesh "$root/assets/scans/coarse.obj" \
   --json "$out/facade_split.json" --project "$out/scan_facades.fenestra"
 
-# 3. The same scan enhanced end to end (mapping, splitting, template fitting, boolean sculpting):
-#    templates for the sample's two window types (1.4 x 1.8 m recessed 0.25 m, shop windows
-#    2.6 x 2.4 m recessed 0.15 m; the paper's Table 1 templates in assets/templates fit the paper's
-#    buildings, not this one) are written as .offc files, and the detailed mesh is written as OBJ.
-write_rect_template() {  # PATH WIDTH HEIGHT CODE
-  printf 'OFFC\n# %s x %s m, written by scripts/run.sh\n4 1 4\n0 0 0\n%s 0 0\n%s %s 0\n0 %s 0\n4 0 1 2 3 "%s"\n' \
-    "$2" "$3" "$2" "$2" "$3" "$3" "$4" > "$1"
-}
-write_rect_template "$out/sample_window.offc" 1.4 1.8 '{-(0.25/0)$}'
-write_rect_template "$out/sample_shop.offc" 2.6 2.4 '{-(0.15/0)$}'
+# 3. The same scan enhanced end to end (mapping, splitting, template fitting, boolean sculpting)
+#    with the templates of the sample's two window types (assets/templates/sample_*.offc; the
+#    paper's Table 1 templates there fit the paper's buildings, not this one); the detailed mesh is
+#    written as OBJ.
 "$cli" enhance --scan "$root/assets/scans/scan.ply" --mesh "$root/assets/scans/coarse.obj" \
-  --templates "$out/sample_window.offc,$out/sample_shop.offc" \
+  --templates "$root/assets/templates/sample_window.offc,$root/assets/templates/sample_shop.offc" \
   --out "$out/scan_detailed.obj" --json "$out/enhance.json"
 
 echo

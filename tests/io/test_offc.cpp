@@ -165,7 +165,7 @@ TEST(OffcBundled, EveryTemplateLoadsAndValidates) {
             EXPECT_EQ(m.bounds().y0, 0.0) << m.name;
             all[m.name] = m;
         }
-    ASSERT_EQ(all.size(), 13u);
+    ASSERT_EQ(all.size(), 15u);  // the 11 of Table 1, arch_door, fig10_balcony, the bundled scan's 2
     // Table 1, spot checks.
     EXPECT_EQ(all["fig15_T1"].bounds(), (CodedPlanarMesh::Bounds{0, 0, 1.3, 2.3}));
     EXPECT_EQ(formatFaceCodes(all["fig15_T2"].faces[0].codes), "{-(1/0)$}");
@@ -182,6 +182,8 @@ TEST(OffcBundled, EveryTemplateLoadsAndValidates) {
     EXPECT_EQ(all["fig10_balcony"].holeBounds(), (CodedPlanarMesh::Bounds{0.4, 1.2, 1.6, 2.6}));
     EXPECT_EQ(all["arch_door"].faces[0].vertices.size(), 15u);
     EXPECT_NEAR(all["arch_door"].bounds().y1, 2.7, 1e-9);
+    EXPECT_EQ(all["sample_window"].holeBounds(), (CodedPlanarMesh::Bounds{0, 0, 1.4, 1.8}));
+    EXPECT_EQ(formatFaceCodes(all["sample_shop"].faces[0].codes), "{-(0.15/0)$}");
     // Written back, every template reads back equal.
     TempDir tmp;
     for (const auto& [name, m] : all) {
