@@ -9,7 +9,9 @@
 // B(T) and the edges e are those of the template's HOLE faces only (CodedPlanarMesh::holeBounds,
 // isHoleFace). T is first translated so the centroid of B(T) sits on the centroid of B(C), then moved
 // over a square search box (side `searchBox`, step `searchStep`) around it; the lowest score wins
-// per template and the lowest score over the templates is assigned.
+// per template. The paper then assigns each cell the template with its lowest score
+// (TemplateChoice::PerCell); the default chooses one template per group of equal cells, the one with the
+// lowest sum of the cells' scores (FittingParams::choice, docs/template_fitting.md "Joint choice").
 //
 // Units: metres in the wall frame (x along the wall, y up; facade_split.h). A placement's (x, y) is
 // where the template's origin goes: wall point = (x, y) + template point.
