@@ -12,7 +12,13 @@
 // (../shared/data/nuist: wall_1.txt merged with its window and door files; the wall's own points are
 // the truth, its plane their vertical least-squares fit). bench_lidar_cgal adds CGAL's shape detection.
 //
-//   taskset -c 0 build/bench/bench_lidar [--quick]     (--quick: 410 k only)
+// A third table: the "fig15" high-rise of bench_enhance (72 × 24 m, 13 floors of 3.2 m, 24 window
+// columns in front and 8 on each side wall, crossed mobile profilers, no occluders, ~4.7 M points,
+// sigma 0.02 m) mapped (k = 3 walls) and split once, every split sub-stage per wall, beside Table 2's
+// 4.7 M points (Fig. 15: map 0.874 min, split 69.05 min). The target (map + split < 10 s)
+// is for this scan too.
+//
+//   taskset -c 0 build/bench/bench_lidar [--quick | --fig15]   (--quick: 410 k only; --fig15: only the high-rise)
 
 #include "algo/lidar/lidar_pipeline.h"
 #include "algo/lidar/plane_segmentation.h"
@@ -47,6 +53,58 @@ synth::BuildingSpec gridBuilding() {
     b.walls[2].grid = {6, 1.2, 1.6, 0.8, 0.2, {}, {}};
     b.walls[3].grid = {3, 1.2, 1.6, 0.8, 0.2, {}, {}};
     return b;
+}
+
+// The same building as bench_enhance's fig15Building().
+synth::BuildingSpec fig15Building() {
+    synth::BuildingSpec b;
+    b.name = "fig15";
+    b.width = 72.0;
+    b.depth = 24.0;
+    b.floorHeights.assign(13, 3.2);
+    b.walls[0].grid = {24, 1.4, 1.8, 0.7, 0.25, {}, {}};
+    b.walls[1].grid = {8, 1.4, 1.8, 0.7, 0.25, {}, {}};
+    b.walls[2].grid = {24, 1.4, 1.8, 0.7, 0.25, {}, {}};
+    b.walls[3].grid = {8, 1.4, 1.8, 0.7, 0.25, {}, {}};
+    b.scanner.distance = 15.0;
+    b.scanner.rangeMax = 90.0;
+    b.scanner.crossedProfiles = true;
+    b.scanner.profileYawDeg = 35.0;
+    b.scanner.extend = 30.0;
+    return b;
+}
+
+double baselineMs(const PointCloud& c);
+
+void runFig15() {
+    synth::SynthSettings s;
+    s.scan.targetPoints = 4736000;
+    s.scan.sigma = 0.02;
+    s.occluders = synth::OccluderPreset::None;
+    const auto t0 = std::chrono::steady_clock::now();
+    const synth::SynthOutput out = synth::synthesize(fig15Building(), s);
+    const double scanS = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const PointCloud& cloud = out.scan.cloud;
+    lidar::PipelineParams prm;
+    prm.mapping.walls = 3;
+    const double base = baselineMs(cloud);
+    const lidar::PipelineResult r = lidar::runFacadeSplit(cloud, out.coarse, prm);
+    std::printf("\nfig15 high-rise (bench_enhance's scan): %zu points (generated in %.1f s, not timed), %zu walls mapped, one run\n", cloud.size(), scanS,
+                r.walls.size());
+    std::printf("%-5s %9s %9s %7s %7s | %9s %7s %7s %7s | %7s %7s\n", "wall", "points", "size m", "floors", "columns", "boundary", "F(L_H)", "conf",
+                "F(L_V)", "alpha", "bpts");
+    for (std::size_t w = 0; w < r.walls.size(); ++w) {
+        const lidar::FacadeGrid& g = r.walls[w].grid;
+        std::printf("%-5zu %9zu %4.0fx%-4.0f %7zu %7zu | %9.1f %7.1f %7.1f %7.1f | %7.3f %7zu\n", w, r.walls[w].wall.points.size(), g.width, g.height,
+                    g.floors.size(), g.columnLines.size(), g.ms.boundary, g.ms.horizontal, g.ms.confidence, g.ms.vertical, g.alpha, g.boundary.size());
+    }
+    const double map = r.ms.at("segmentation") + r.ms.at("mapping");
+    const double split = r.ms.at("boundary") + r.ms.at("horizontal") + r.ms.at("vertical") + r.ms.at("confidence");
+    std::printf("ms: segment %.1f, mapping %.1f, boundary %.1f, F(L_H) %.1f, conf %.1f, F(L_V)+replication %.1f\n", r.ms.at("segmentation"),
+                r.ms.at("mapping"), r.ms.at("boundary"), r.ms.at("horizontal"), r.ms.at("confidence"), r.ms.at("vertical"));
+    std::printf("map %.2f s (paper 0.874 min = %.1f s), split %.2f s (paper 69.05 min = %.0f s), map + split %.2f s (target < 10 s), total %.2f s\n",
+                map / 1e3, 0.874 * 60, split / 1e3, 69.05 * 60, (map + split) / 1e3, r.ms.at("total") / 1e3);
+    std::printf("baseline: one bounding-box pass %.2f ms; total = %.0f passes\n", base, r.ms.at("total") / std::max(base, 1e-9));
 }
 
 double baselineMs(const PointCloud& c) {
@@ -145,6 +203,10 @@ const lidar::SegmentationMethod kMethods[] = {lidar::SegmentationMethod::Ransac,
 
 int main(int argc, char** argv) {
     const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+    if (argc > 1 && std::strcmp(argv[1], "--fig15") == 0) {
+        runFig15();
+        return 0;
+    }
 
     // ---- plane segmentation quality and speed ----
     std::printf("Plane segmentation against labelled truth (fastest of 3 runs of detectVerticalPlanes)\n");
@@ -218,5 +280,6 @@ int main(int argc, char** argv) {
                         (c.paperMapMin + c.paperSplitMin) * 60, (c.paperMapMin + c.paperSplitMin) * 60000 / bestTotal);
         }
     }
+    if (!quick) runFig15();
     return 0;
 }

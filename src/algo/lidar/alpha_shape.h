@@ -1,7 +1,9 @@
 #pragma once
 // Boundary points of a 2-D point set by alpha shapes (Edelkamer, Kirkpatrick & Seidel 1983), as the
 // façade splitting of Peethambaran & Wang 2017 (Section 4.2) uses them to find hole (window) outlines.
-// CGAL's Alpha_shape_2 does the work inside alpha_shape_cgal.cpp; no CGAL type appears here.
+// alpha_shape_cgal.cpp reads the regularized alpha shape off CGAL's Delaunay triangulation with the
+// classification of CGAL's Alpha_shape_2 (same points out, without its alpha-spectrum maps); no CGAL
+// type appears here.
 
 #include <glm/glm.hpp>
 
