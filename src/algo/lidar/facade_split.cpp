@@ -542,20 +542,31 @@ FacadeGrid splitFacade(const std::vector<glm::dvec2>& points, double width, doub
             // evidence, not because the wall is blank there: take F(L_V) of the most confident regular
             // floor that saw that stretch (balconies stacked over floors 2-4 and tree crowns over
             // floors 1-2 of the bundled sample leave no floor with every column visible).
-            auto shadowColumns = [&](const FloorRow& f) {
+            // enclosedOnly: a shadow cell counts only when its centre lies inside the convex hull of the
+            // wall's points. Empty area outside a gabled or stepped outline is "shadow" to the flood (it
+            // touches the wall rectangle's border) but hides no column: completing there invented
+            // column lines on NUIST building 1 (7 for 3 true ones, docs/lidar_facade_split.md).
+            auto insideHull = [&](const glm::dvec2& q) {
+                if (hull.size() < 3) return false;
+                for (std::size_t k = 0; k < hull.size(); ++k)
+                    if (cross(hull[k], hull[(k + 1) % hull.size()], q) < 0) return false;
+                return true;
+            };
+            auto shadowColumns = [&](const FloorRow& f, bool enclosedOnly) {
                 std::vector<char> sh(static_cast<std::size_t>(ec), 0);
                 for (int cx = 0; cx < ec; ++cx) {
                     int all = 0, dark = 0;
                     for (int cy = static_cast<int>(f.bottom / ecell); cy < er && cy * ecell < f.top; ++cy) {
                         ++all;
                         const int c = comp[static_cast<std::size_t>(cy) * ec + cx];
-                        dark += c >= 0 && bigComp[c];
+                        const bool inside = !enclosedOnly || insideHull({(cx + 0.5) * ecell, (cy + 0.5) * ecell});
+                        dark += c >= 0 && bigComp[c] && inside;
                     }
                     sh[static_cast<std::size_t>(cx)] = all > 0 && 2 * dark > all;
                 }
                 return sh;
             };
-            const std::vector<char> confShadow = shadowColumns(g.floors[g.confidentFloor]);
+            const std::vector<char> confShadow = shadowColumns(g.floors[g.confidentFloor], true);
             std::vector<int> donors;
             for (int i = 0; i < nf; ++i)
                 if (i != g.confidentFloor && g.floors[i].kind == FloorKind::Regular) donors.push_back(i);
@@ -572,7 +583,7 @@ FacadeGrid splitFacade(const std::vector<glm::dvec2>& points, double width, doub
                 for (std::size_t k = 0; k < donors.size(); ++k) {
                     if (donorF[k].empty()) {
                         columnsOf(g.floors[donors[k]], &donorF[k]);
-                        donorShadow[k] = shadowColumns(g.floors[donors[k]]);
+                        donorShadow[k] = shadowColumns(g.floors[donors[k]], false);
                     }
                     if (donorShadow[k][static_cast<std::size_t>(cx)]) continue;
                     changed = changed || composite[i] != donorF[k][i];
