@@ -52,7 +52,8 @@ struct SplitParams {
     /// is off the gap's middle by up to (h − gap)/2 (docs/lidar_facade_split.md has the numbers).
     /// The minimum still chooses WHICH gap. false = the paper as written.
     bool gapCentre = true;
-    /// Column lines where the confident floor lies in an occlusion shadow come from F(L_V) of the most
+    /// Column lines where the confident floor lies in an occlusion shadow (inside the convex hull of the
+    /// wall's points: the empty area outside a gabled or stepped outline hides nothing) come from F(L_V) of the most
     /// confident regular floor that scanned that stretch (an extension: the paper extends the
     /// confident floor's lines as they are, so a column no longer visible there is lost). Stretches no
     /// floor scanned get the elements the horizontal pitch of the seen ones implies (only where such
