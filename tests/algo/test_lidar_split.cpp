@@ -184,6 +184,27 @@ TEST(LidarAlphaShape, FindsTheHoleOutline) {
     EXPECT_GT(outer, 300); // ~4 × 80 on the outline
     EXPECT_EQ(other, 0);
     EXPECT_THROW(alphaShapeBoundary(pts, 0.0), InvalidArgumentError);
+
+    // The same grid without jitter: every grid square is co-circular (ties for the Delaunay
+    // predicates), every outline point lies on a straight hull edge. Each of the 320 outer-ring points
+    // and only ring points are boundary; the hole ring is 4 × 20 points less 3 at each corner (triangles
+    // cutting the corner have circumradius 0.079 m < alpha, so the corner is inside): 68, as CGAL's
+    // Alpha_shape_2 gives.
+    std::vector<glm::dvec2> exact;
+    for (int i = 0; i <= 80; ++i)
+        for (int j = 0; j <= 80; ++j)
+            if (!(i > 30 && i < 50 && j > 30 && j < 50)) exact.push_back({i * 0.05, j * 0.05});
+    hole = outer = other = 0;
+    for (auto i : alphaShapeBoundary(exact, 0.1)) {
+        const glm::dvec2 p = exact[i];
+        const bool nearHole = p.x > 1.45 && p.x < 2.55 && p.y > 1.45 && p.y < 2.55;
+        const bool nearOuter = p.x < 0.01 || p.x > 3.99 || p.y < 0.01 || p.y > 3.99;
+        (nearHole ? hole : nearOuter ? outer : other)++;
+    }
+    EXPECT_EQ(outer, 320);
+    EXPECT_GE(hole, 64);
+    EXPECT_LE(hole, 72);
+    EXPECT_EQ(other, 0);
 }
 
 // ---- synthetic scans -------------------------------------------------------------------------
