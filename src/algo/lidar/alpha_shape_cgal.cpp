@@ -37,7 +37,7 @@ std::vector<std::uint32_t> alphaShapeBoundary(const std::vector<glm::dvec2>& poi
     // at most alpha², an infinite face is exterior, and a REGULAR edge has one interior and one
     // exterior face. Alpha_shape_2 gives the same edges but first sorts every face, edge and vertex
     // into alpha-spectrum maps (std::multimap): 30 s of the 35 s split of the 4.7 M-point "fig15"
-    // high-rise (≈ 1 M thinned points, bench_lidar --fig15), against about 1 s for this pass.
+    // high-rise (≈ 1 M thinned points, bench_lidar --fig15), against ≈ 1.8 s for the triangulation plus this pass.
     const double a2 = alpha * alpha;
     const K::Compute_squared_radius_2 squaredRadius = K().compute_squared_radius_2_object();
     for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f)
