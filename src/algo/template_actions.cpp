@@ -4,6 +4,8 @@
 
 #include "algo/template_actions.h"
 
+#include "model/actions/action_progress.h"
+
 #include "algo/lidar/enhance_pipeline.h"
 #include "algo/lidar/facade_grid_document.h"
 #include "model/commands/template_commands.h"
@@ -320,10 +322,14 @@ void registerTemplateActions(ActionRegistry& r) {
                lidar::PipelineParams pp;
                pp.mapping.walls = a.integerOr("walls", 1);
                pp.split = splitParams(a);
+               // Fractions from the stage times of bench_enhance (mapping + splitting dominate).
+               reportActionProgress(0.02, "mapping and splitting");
                const lidar::PipelineResult res = lidar::runFacadeSplit(*cloud, mesh, pp);
+               reportActionProgress(0.60, "fitting templates");
                const lidar::FittingParams fp = fittingParams(a);
                std::vector<std::vector<lidar::WallPlacement>> placements;
                for (const lidar::WallResult& wr : res.walls) placements.push_back(lidar::fitWall(wr.grid, templates, fp, a.integerOr("regularise", 1) != 0));
+               reportActionProgress(0.70, "building the façades");
 
                namespace fs = std::filesystem;
                const std::string stem = fs::path(scan.name).stem().string();
@@ -353,7 +359,9 @@ void registerTemplateActions(ActionRegistry& r) {
                    assignPlacements(tx, doc.facadeIndexOf(roots.back()), placements[i]);
                }
                // Sculpt from the document as it now is, before committing: a failure rolls everything back.
+               reportActionProgress(0.80, "sculpting");
                sculptToFile(doc, a);
+               reportActionProgress(1.0, "done");
                tx.commit();
                s.setSelection(roots);
            }});

@@ -8,6 +8,7 @@
 #include "algo/template_actions.h"
 #include "io/mesh_io.h"
 #include "io/offc_io.h"
+#include "model/actions/action_progress.h"
 #include "model/commands/template_commands.h"
 #include "model/error.h"
 #include "render/facade_renderer.h"
@@ -275,6 +276,11 @@ void TemplateStudio::startJob(const std::string& actionId, const ActionArgs& arg
         copy.setSelection(selection);
         if (sync != kNoGroup) copy.setActiveSyncGroup(sync);
         const std::size_t steps = copy.undoStack().size();
+        // Actions that report stages move the bar; Cancel takes effect at the next stage boundary.
+        const ScopedActionProgress listen([&progress](double fraction, const std::string& stage) {
+            progress.checkCancelled();
+            progress.report(fraction, stage);
+        });
         registry->run(copy, actionId, jobArgs);
         progress.checkCancelled();
         progress.report(1.0, "done");

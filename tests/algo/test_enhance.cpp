@@ -10,6 +10,7 @@
 #include "algo/template_actions.h"
 #include "io/mesh_io.h"
 #include "io/offc_io.h"
+#include "model/actions/action_progress.h"
 #include "model/actions/action_registry.h"
 #include "model/error.h"
 #include "model/project_file.h"
@@ -223,4 +224,41 @@ TEST(TemplateActions, EnhanceIsOneStepAndSavesASelfContainedProject) {
         EXPECT_NE(m.find("column"), std::string::npos) << m;
     }
     EXPECT_EQ(canonicalDump(s.document()), empty);
+}
+
+// The studio's progress bar and Cancel ride on ScopedActionProgress: enhance reports its stages in
+// order, and a listener that throws (Cancel) stops it between stages with the document unchanged.
+TEST(TemplateActions, EnhanceReportsStagesAndStopsWhenTheListenerThrows) {
+    installIo();
+    TempDir dir;
+    for (const auto& t : templates()) writeCodedMesh(dir.file(t.name + ".offc"), t);
+    const ActionRegistry reg = makeStandardActions();
+    Session s = scanSession();
+    s.setProjectPath(dir.file("p.fenestra"));
+    const std::string empty = canonicalDump(s.document());
+    std::vector<std::pair<double, std::string>> seen;
+    ActionArgs a = args(dir.path().string(), {}, {{"out", "p.obj"}, {"templates", "window.offc"}});
+    {
+        const ScopedActionProgress listen([&](double f, const std::string& stage) { seen.emplace_back(f, stage); });
+        reg.run(s, "enhance", a);
+    }
+    ASSERT_GE(seen.size(), 4u);
+    for (std::size_t i = 1; i < seen.size(); ++i) EXPECT_GT(seen[i].first, seen[i - 1].first) << seen[i].second;
+    EXPECT_EQ(seen.back().first, 1.0);
+    s.undoStack().undo();
+    ASSERT_EQ(canonicalDump(s.document()), empty);
+
+    struct Cancelled {};
+    a.named["out"] = "q.obj";
+    const std::size_t steps = s.undoStack().size();
+    {
+        const ScopedActionProgress listen([](double f, const std::string&) {
+            if (f >= 0.8) throw Cancelled{};  // cancel just before sculpting
+        });
+        EXPECT_THROW(reg.run(s, "enhance", a), Cancelled);
+    }
+    reportActionProgress(0.5, "nobody listens");  // the listener is gone: a no-op
+    EXPECT_EQ(canonicalDump(s.document()), empty);
+    EXPECT_EQ(s.undoStack().size(), steps);
+    EXPECT_FALSE(std::filesystem::exists(dir.file("q.obj")));
 }
