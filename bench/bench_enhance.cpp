@@ -107,6 +107,14 @@ void runCase(const synth::BuildingSpec& spec, std::size_t points, synth::Occlude
     for (int w : {0, 1, 3}) truth += static_cast<std::size_t>(spec.walls[w].grid.columns) * spec.floorHeights.size();
     std::printf("\n%s: %zu points (scan generated in %.1f s, not timed), %zu wall(s) mapped, %zu of %zu windows of the scanned walls placed, %zu with the true template\n",
                 spec.name.c_str(), out.scan.cloud.size(), scanS, r.split.walls.size(), placed, truth, right);
+    // Per mapped wall, so a drop in "placed" shows whether floors, columns or the fitting lost it.
+    for (std::size_t i = 0; i < r.split.walls.size() && i < r.placements.size(); ++i) {
+        const lidar::FacadeGrid& g = r.split.walls[i].grid;
+        int replicated = 0;
+        for (const auto& f : g.floors) replicated += f.replicated ? 1 : 0;
+        std::printf("  wall %zu: %.1f x %.1f m, %zu floors (%d replicated), %zu column lines, %zu placed\n", i, g.width, g.height,
+                    g.floors.size(), replicated, g.columnLines.size(), r.placements[i].size());
+    }
     std::printf("  sculpt: %zu boxes, %s; mesh %s\n", r.sculpted.stats.boxCount, r.sculpted.stats.path.c_str(), r.check.summary().c_str());
     std::printf("  %-8s %12s %14s %12s\n", "stage", "ours (s)", "paper (min)", "paper/ours");
     const std::pair<const char*, double> rows[] = {{"map", paper.map}, {"split", paper.split}, {"fit", paper.fit}, {"sculpt", paper.sculpt}};
