@@ -163,3 +163,40 @@ TEST(LidarSegmentation, RegionGrowingPipelineFindsEveryFloor) {
     EXPECT_EQ(r.walls[0].grid.floors.size(), 5u);
     EXPECT_EQ(r.walls[0].grid.columnLines.size(), 5u);
 }
+
+// A large vertical plane that is no wall of the model (a parked car's side 5 m in front of the
+// façade, a second plane of a wall already mapped) is skipped, and the next largest segment that
+// lies on a model face is mapped instead. Before, the first k segments were mapped whatever they
+// were, and injectivity forced the car onto a perpendicular face (a 0.1 m-wide "wall" in bench_enhance).
+TEST(LidarMapping, ASegmentOnNoModelFaceIsSkipped) {
+    // The model: the box [0, 10] × [0, 6] × [0, 5], CCW from outside.
+    Mesh box;
+    box.vertices = {{0, 0, 0}, {10, 0, 0}, {10, 6, 0}, {0, 6, 0}, {0, 0, 5}, {10, 0, 5}, {10, 6, 5}, {0, 6, 5}};
+    box.faces = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
+    PointCloud cloud;
+    std::vector<PlaneSegment> segments(3);
+    auto add = [&](PlaneSegment& seg, glm::dvec3 n, double offset, auto point) {
+        seg.normal = n;
+        seg.offset = offset;
+        seg.tolerance = 0.05;
+        for (int i = 0; i < 40; ++i)
+            for (int j = 0; j < 20; ++j) {
+                seg.points.push_back(static_cast<std::uint32_t>(cloud.positions.size()));
+                cloud.positions.push_back(glm::vec3(point(i / 39.0, j / 19.0)));
+            }
+    };
+    add(segments[0], {0, -1, 0}, 0.0, [](double a, double b) { return glm::dvec3(10 * a, 0, 5 * b); });         // the front
+    add(segments[1], {0, -1, 0}, -5.0, [](double a, double b) { return glm::dvec3(2 + 4 * a, -5, 1.5 * b); });  // a car side
+    add(segments[2], {1, 0, 0}, -10.0, [](double a, double b) { return glm::dvec3(10, 6 * a, 5 * b); });        // the right wall
+    MappingParams prm;
+    prm.walls = 2;
+    const MappingResult r = mapSegments(cloud, box, segments, prm);
+    ASSERT_EQ(r.walls.size(), 2u);
+    EXPECT_EQ(r.walls[0].segment, 0);
+    EXPECT_EQ(r.walls[0].face, 2);
+    EXPECT_EQ(r.walls[1].segment, 2) << "the car side must be skipped";
+    EXPECT_EQ(r.walls[1].face, 3);
+    EXPECT_NEAR(r.walls[1].frame.width, 6.0, 1e-9);
+    prm.walls = 3;  // only two segments lie on the model: a clear refusal, not a strip of a wall
+    EXPECT_THROW(mapSegments(cloud, box, segments, prm), InvalidArgumentError);
+}

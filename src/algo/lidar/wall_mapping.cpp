@@ -279,6 +279,7 @@ Mesh boxFromSegments(const PointCloud& cloud, const std::vector<PlaneSegment>& s
 
 MappingResult mapSegments(const PointCloud& cloud, const Mesh& mesh, const std::vector<PlaneSegment>& segments, const MappingParams& prm) {
     if (prm.walls < 1) throw InvalidArgumentError("walls must be at least 1");
+    if (!(prm.maxDeviationDeg > 0) || !(prm.maxDistance > 0)) throw InvalidArgumentError("mapping: maxDeviationDeg and maxDistance must be positive");
     if (static_cast<int>(segments.size()) < prm.walls)
         throw InvalidArgumentError("the scan has " + std::to_string(segments.size()) + " vertical plane segment(s), fewer than the " +
                                    std::to_string(prm.walls) + " wall(s) asked for");
@@ -314,31 +315,45 @@ MappingResult mapSegments(const PointCloud& cloud, const Mesh& mesh, const std::
         double score;
         int s, f;
     };
-    std::vector<Pair> pairs;
-    for (int s = 0; s < prm.walls; ++s) {
+    // Largest segment first, each to its least misaligned free face among the plausible ones; a
+    // segment without a plausible free face is skipped (not a wall of this model), so the k walls
+    // mapped are the k largest segments that are walls. Only the first k used to be considered, and
+    // injectivity then forced a car side or a second plane of a mapped wall onto a perpendicular face.
+    const double maxDev = prm.maxDeviationDeg * kPi / 180.0;
+    std::vector<int> chosen;  // segment indices, in segment order
+    std::vector<int> faceOfSeg(segments.size(), -1);
+    std::vector<char> usedFace(faces.size(), 0);
+    std::vector<double> scoreOfSeg(segments.size(), 0.0);
+    for (int s = 0; s < static_cast<int>(segments.size()) && static_cast<int>(chosen.size()) < prm.walls; ++s) {
         const PlaneSegment& seg = segments[s];
+        if (seg.points.empty()) continue;
         const std::size_t stride = std::max<std::size_t>(1, seg.points.size() / 2000);
+        Pair best{std::numeric_limits<double>::max(), s, -1};
         for (int fi = 0; fi < static_cast<int>(faces.size()); ++fi) {
+            if (usedFace[fi]) continue;
             const FaceInfo& F = faces[fi];
             const double dev = std::acos(std::clamp(std::abs(glm::dot(seg.normal, F.n)), 0.0, 1.0));
+            if (dev > maxDev) continue;
             std::vector<double> dist;
             for (std::size_t i = 0; i < seg.points.size(); i += stride)
                 dist.push_back(std::abs(glm::dot(F.n, glm::dvec3(cloud.positions[seg.points[i]])) + F.d));
-            pairs.push_back({dev + percentile(dist, 0.05), s, fi});
+            const double proximity = percentile(dist, 0.05);
+            if (proximity > prm.maxDistance) continue;
+            if (dev + proximity < best.score) best = {dev + proximity, s, fi};
         }
+        if (best.f < 0) continue;
+        chosen.push_back(s);
+        faceOfSeg[s] = best.f;
+        usedFace[best.f] = 1;
+        scoreOfSeg[s] = best.score;
     }
-    std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.score < b.score; });
-    std::vector<int> faceOfSeg(prm.walls, -1);
-    std::vector<char> usedFace(faces.size(), 0);
-    std::vector<double> scoreOfSeg(prm.walls, 0.0);
-    for (const Pair& p : pairs)
-        if (faceOfSeg[p.s] < 0 && !usedFace[p.f]) {
-            faceOfSeg[p.s] = p.f;
-            usedFace[p.f] = 1;
-            scoreOfSeg[p.s] = p.score;
-        }
+    if (static_cast<int>(chosen.size()) < prm.walls)
+        throw InvalidArgumentError("only " + std::to_string(chosen.size()) + " of the scan's " + std::to_string(segments.size()) +
+                                   " vertical plane segment(s) lie on a face of the model (within " + std::to_string(int(prm.maxDeviationDeg)) +
+                                   " degrees and " + std::to_string(prm.maxDistance).substr(0, 4) + " m), fewer than the " +
+                                   std::to_string(prm.walls) + " wall(s) asked for");
 
-    for (int s = 0; s < prm.walls; ++s) {
+    for (int s : chosen) {
         const PlaneSegment& seg = segments[s];
         const FaceInfo& F = faces[faceOfSeg[s]];
         glm::dvec3 n = seg.normal;

@@ -85,6 +85,11 @@ struct MappingParams {
     // paper's 0.2 m threshold only decides whether to bother, and the frame must lie on the plane.
     double insideTolerance = 0.0;   // metres behind the wall plane still kept; 0 = the segment's tolerance
     double polygonMargin = 0.1;     // metres: point-in-polygon test against the face grown by this
+    /// A segment may only be mapped to a face within this normal deviation and whose plane its points
+    /// come this close to (5th percentile). A segment with no such face is not a wall of the model
+    /// (a car side, a second plane of a wall already mapped) and the next largest is taken instead.
+    double maxDeviationDeg = 25.0;
+    double maxDistance = 3.0;
 };
 
 struct MappingResult {
@@ -92,8 +97,8 @@ struct MappingResult {
     std::vector<MappedWall> walls;  // in segment order (largest first)
 };
 
-/// Maps the k largest segments injectively onto vertical faces of `mesh` (greedy on the lowest
-/// misalignment over all pairs), rectifies, drops points inside the model and converts each wall to
+/// Maps the k largest segments that match a vertical face of `mesh` (see MappingParams) injectively
+/// onto those faces (largest segment first, each to its least misaligned free face), rectifies, drops points inside the model and converts each wall to
 /// 2-D. Throws InvalidArgumentError when the mesh has fewer vertical faces than k or fewer than k
 /// segments were found.
 MappingResult mapSegments(const PointCloud& cloud, const Mesh& mesh, const std::vector<PlaneSegment>& segments,
