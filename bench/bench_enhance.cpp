@@ -17,6 +17,7 @@
 #include "algo/lidar/enhance_pipeline.h"
 #include "algo/synth/building_spec.h"
 #include "algo/synth/ground_truth.h"
+#include "bench_scenes.h"
 
 #include <chrono>
 #include <cstdio>
@@ -24,26 +25,10 @@
 #include <string>
 
 using namespace fenestra;
+using namespace fenestra::bench;
 
 namespace {
 
-synth::BuildingSpec fig15Building() {
-    synth::BuildingSpec b;
-    b.name = "fig15";
-    b.width = 72.0;
-    b.depth = 24.0;
-    b.floorHeights.assign(13, 3.2);
-    b.walls[0].grid = {24, 1.4, 1.8, 0.7, 0.25, {}, {}};
-    b.walls[1].grid = {8, 1.4, 1.8, 0.7, 0.25, {}, {}};
-    b.walls[2].grid = {24, 1.4, 1.8, 0.7, 0.25, {}, {}};
-    b.walls[3].grid = {8, 1.4, 1.8, 0.7, 0.25, {}, {}};
-    b.scanner.distance = 15.0;
-    b.scanner.rangeMax = 90.0;
-    b.scanner.crossedProfiles = true;
-    b.scanner.profileYawDeg = 35.0;
-    b.scanner.extend = 30.0;
-    return b;
-}
 
 synth::BuildingSpec fig16Building() {
     synth::BuildingSpec b;
@@ -61,17 +46,6 @@ synth::BuildingSpec fig16Building() {
     return b;
 }
 
-double baselineMs(const PointCloud& c) {
-    const auto t = std::chrono::steady_clock::now();
-    glm::vec3 lo(1e30f), hi(-1e30f);
-    for (const auto& p : c.positions) {
-        lo = glm::min(lo, p);
-        hi = glm::max(hi, p);
-    }
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
-    if (lo.x > hi.x) std::printf("(empty)\n");
-    return ms;
-}
 
 struct Paper {
     const char* name;

@@ -25,6 +25,7 @@
 #include "algo/synth/building_spec.h"
 #include "algo/synth/ground_truth.h"
 #include "io/point_cloud_io.h"
+#include "bench_scenes.h"
 
 #include <nlohmann/json.hpp>
 
@@ -39,42 +40,12 @@
 #include <string>
 
 using namespace fenestra;
+using namespace fenestra::bench;
 
 namespace {
 
-synth::BuildingSpec gridBuilding() {
-    synth::BuildingSpec b;
-    b.name = "grid";
-    b.width = 24.0;
-    b.depth = 12.0;
-    b.floorHeights = {3.2, 3.2, 3.2, 3.2, 3.2};
-    b.walls[0].grid = {6, 1.4, 1.8, 0.7, 0.25, {}, {}};
-    b.walls[1].grid = {3, 1.2, 1.6, 0.8, 0.2, {}, {}};
-    b.walls[2].grid = {6, 1.2, 1.6, 0.8, 0.2, {}, {}};
-    b.walls[3].grid = {3, 1.2, 1.6, 0.8, 0.2, {}, {}};
-    return b;
-}
 
-// The same building as bench_enhance's fig15Building().
-synth::BuildingSpec fig15Building() {
-    synth::BuildingSpec b;
-    b.name = "fig15";
-    b.width = 72.0;
-    b.depth = 24.0;
-    b.floorHeights.assign(13, 3.2);
-    b.walls[0].grid = {24, 1.4, 1.8, 0.7, 0.25, {}, {}};
-    b.walls[1].grid = {8, 1.4, 1.8, 0.7, 0.25, {}, {}};
-    b.walls[2].grid = {24, 1.4, 1.8, 0.7, 0.25, {}, {}};
-    b.walls[3].grid = {8, 1.4, 1.8, 0.7, 0.25, {}, {}};
-    b.scanner.distance = 15.0;
-    b.scanner.rangeMax = 90.0;
-    b.scanner.crossedProfiles = true;
-    b.scanner.profileYawDeg = 35.0;
-    b.scanner.extend = 30.0;
-    return b;
-}
 
-double baselineMs(const PointCloud& c);
 
 void runFig15() {
     synth::SynthSettings s;
@@ -107,95 +78,7 @@ void runFig15() {
     std::printf("baseline: one bounding-box pass %.2f ms; total = %.0f passes\n", base, r.ms.at("total") / std::max(base, 1e-9));
 }
 
-double baselineMs(const PointCloud& c) {
-    const auto t = std::chrono::steady_clock::now();
-    glm::vec3 lo(1e30f), hi(-1e30f);
-    for (const auto& p : c.positions) {
-        lo = glm::min(lo, p);
-        hi = glm::max(hi, p);
-    }
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
-    if (lo.x > hi.x) std::printf("(empty)\n");  // keeps the loop from being optimised away
-    return ms;
-}
 
-// A scan with one labelled wall: its points and its plane (scan frame).
-struct LabelledScan {
-    std::string name;
-    PointCloud cloud;
-    glm::dvec3 normal{1, 0, 0};
-    double offset = 0;
-    std::vector<std::uint32_t> wallPoints;
-};
-
-LabelledScan synthetic(const std::string& name, std::size_t points, double sigma, synth::OccluderPreset occ) {
-    synth::SynthSettings s;
-    s.scan.targetPoints = points;
-    s.scan.sigma = sigma;
-    s.occluders = occ;
-    synth::SynthOutput out = synth::synthesize(gridBuilding(), s);
-    LabelledScan l;
-    l.name = name;
-    l.cloud = std::move(out.scan.cloud);
-    const auto truth = nlohmann::json::parse(out.truthJson);
-    const auto& w0 = truth["walls"][0];
-    const glm::dvec3 o(w0["origin"][0].get<double>(), w0["origin"][1].get<double>(), w0["origin"][2].get<double>());
-    l.normal = glm::dvec3(w0["normal"][0].get<double>(), w0["normal"][1].get<double>(), w0["normal"][2].get<double>());
-    l.offset = -glm::dot(l.normal, o - l.cloud.origin);
-    const ScalarField* cls = l.cloud.scalar("class");
-    const ScalarField* wall = l.cloud.scalar("wall");
-    for (std::uint32_t i = 0; i < l.cloud.size(); ++i)
-        if (cls && wall && cls->values[i] == 0.0f && wall->values[i] == 0.0f) l.wallPoints.push_back(i);
-    return l;
-}
-
-// NUIST: wall_1.txt plus every window/door file of the façade in one cloud; truth = the wall's points.
-bool nuist(const std::filesystem::path& dir, LabelledScan& l) {
-    if (!std::filesystem::exists(dir / "wall_1.txt")) return false;
-    const PointCloud wall = readPointCloud((dir / "wall_1.txt").string());
-    l.cloud.origin = wall.origin;
-    for (std::uint32_t i = 0; i < wall.size(); ++i) {
-        l.cloud.positions.push_back(wall.positions[i]);
-        l.wallPoints.push_back(i);
-    }
-    for (const auto& e : std::filesystem::directory_iterator(dir)) {
-        const std::string n = e.path().filename().string();
-        if (n.rfind("windows_", 0) != 0 && n.rfind("door_", 0) != 0) continue;
-        const PointCloud o = readPointCloud(e.path().string());
-        for (std::size_t i = 0; i < o.size(); ++i) l.cloud.positions.push_back(glm::vec3(o.world(i) - wall.origin));
-    }
-    // Truth plane: vertical total least squares of the wall points, refit once without > 3 sigma.
-    std::vector<std::uint32_t> use = l.wallPoints;
-    for (int round = 0; round < 2; ++round) {
-        double cx = 0, cy = 0;
-        for (auto i : use) cx += l.cloud.positions[i].x, cy += l.cloud.positions[i].y;
-        cx /= static_cast<double>(use.size());
-        cy /= static_cast<double>(use.size());
-        double a = 0, b = 0, c = 0;
-        for (auto i : use) {
-            const double x = l.cloud.positions[i].x - cx, y = l.cloud.positions[i].y - cy;
-            a += x * x, b += x * y, c += y * y;
-        }
-        const double th = 0.5 * std::atan2(2 * b, a - c);
-        l.normal = glm::dvec3(-std::sin(th), std::cos(th), 0.0);
-        l.offset = -(l.normal.x * cx + l.normal.y * cy);
-        std::vector<double> r;
-        for (auto i : l.wallPoints) r.push_back(std::abs(glm::dot(l.normal, glm::dvec3(l.cloud.positions[i])) + l.offset));
-        std::vector<double> s = r;
-        std::nth_element(s.begin(), s.begin() + static_cast<long>(s.size() / 2), s.end());
-        const double sig = 1.4826 * s[s.size() / 2];
-        use.clear();
-        for (std::size_t k = 0; k < r.size(); ++k)
-            if (r[k] <= 3 * sig) use.push_back(l.wallPoints[k]);
-    }
-    return true;
-}
-
-double msOf(const std::function<void()>& f) {
-    const auto t = std::chrono::steady_clock::now();
-    f();
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
-}
 
 const lidar::SegmentationMethod kMethods[] = {lidar::SegmentationMethod::Ransac, lidar::SegmentationMethod::RegionGrowing};
 
