@@ -1,11 +1,11 @@
-// Automatic split (algo/auto_split.h) per phase on procedural façades, Paper and Improved mode
+// Automatic split (algo/photo/auto_split.h) per phase on procedural façades, Paper and Improved mode
 // side by side, plus the paper-verbatim baselines (full-resolution row features, exact
 // full-resolution low-pass) measured in the same run. Prints a table of medians (milliseconds).
 // Run single-core, as the numbers in docs/autosplit.md were taken:
 //   taskset -c 0 ./bench/bench_autosplit [repeats]
 
-#include "algo/auto_split.h"
-#include "algo/facade_generator.h"
+#include "algo/photo/auto_split.h"
+#include "algo/photo/facade_generator.h"
 
 #include <algorithm>
 #include <ctime>

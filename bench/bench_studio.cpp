@@ -5,7 +5,7 @@
 //   xvfb-run -a -s "-screen 0 1920x1200x24" taskset -c 0 bench_studio [frames]
 #include "app/studio.h"
 
-#include "algo/facade_generator.h"
+#include "algo/photo/facade_generator.h"
 #include "algo/sculpt/sculpt.h"
 #include "algo/sculpt/sculpt_preview.h"
 #include "render/mesh_preview_renderer.h"

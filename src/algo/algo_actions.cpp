@@ -1,9 +1,9 @@
 #include "algo/algo_actions.h"
 
-#include "algo/auto_split.h"
-#include "algo/facade_export.h"
+#include "algo/photo/auto_split.h"
+#include "algo/photo/facade_export.h"
 #include "algo/lidar/lidar_actions.h"
-#include "algo/meta_image.h"
+#include "algo/photo/meta_image.h"
 #include "algo/template_actions.h"
 #include "model/error.h"
 

@@ -6,7 +6,7 @@
 //   export-obj PATH                                 2.5-D OBJ + MTL (facade_export.h)
 //   export-labels PATH [facade=F]                   label map PNG
 
-#include "algo/auto_split.h"
+#include "algo/photo/auto_split.h"
 #include "algo/image_cache.h"
 #include "model/actions/action_registry.h"
 

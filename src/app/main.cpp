@@ -6,7 +6,7 @@
 // 3 no display / no OpenGL 3.3.
 #include "app/studio.h"
 
-#include "algo/facade_generator.h"
+#include "algo/photo/facade_generator.h"
 #include "model/error.h"
 
 #include <CLI/CLI.hpp>

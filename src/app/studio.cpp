@@ -2,7 +2,7 @@
 
 #include "app/scan_actions.h"
 
-#include "algo/rectify.h"
+#include "algo/photo/rectify.h"
 #include "app/facade_view.h"
 #include "io/scan_layer_io.h"
 #include "model/actions/script.h"

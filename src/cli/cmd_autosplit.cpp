@@ -5,7 +5,7 @@
 // object: {"image","dir","k","lambda","mode","splits" (all regions, sorted),"labels" (segment labels
 // per region),"regions":[{"rect","splits","labels"}],"ms":{...}}.
 
-#include "algo/auto_split.h"
+#include "algo/photo/auto_split.h"
 #include "algo/image.h"
 #include "cli/cli_command.h"
 #include "model/error.h"

@@ -1,6 +1,6 @@
 // fenestra-cli export PROJECT --obj OUT.obj --labels OUT.png: the 2.5-D model and the label map.
 
-#include "algo/facade_export.h"
+#include "algo/photo/facade_export.h"
 #include "cli/cli_command.h"
 #include "model/error.h"
 #include "model/project_file.h"

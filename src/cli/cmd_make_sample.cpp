@@ -1,12 +1,12 @@
 // fenestra-cli make-sample OUT.png [--width W --height H --floors F --columns C --window-width
 //   --window-height --noise S --illumination G --shadow --seed N] [--truth OUT.json]
 //   [--noise-grain G]
-// Writes a procedural façade (algo/facade_generator.h) and, with --truth, its ground truth and the
+// Writes a procedural façade (algo/photo/facade_generator.h) and, with --truth, its ground truth and the
 // parameters that reproduce it. The bundled assets/facade_sample.png was made with
 //   fenestra-cli make-sample assets/facade_sample.png --truth assets/facade_sample_truth.json
 // (the defaults below).
 
-#include "algo/facade_generator.h"
+#include "algo/photo/facade_generator.h"
 #include "algo/image.h"
 #include "cli/cli_command.h"
 #include "model/atomic_file.h"

@@ -10,7 +10,7 @@
 //
 // Coordinates: Camera2D maps façade units (pixels, origin top-left, y down) to a viewport in
 // window pixels (origin top-left). OrbitCamera looks at a target in the 3-D OBJ frame of
-// algo/facade_export.h (metres, y up, z towards the viewer). Matrices are column-major glm.
+// algo/photo/facade_export.h (metres, y up, z towards the viewer). Matrices are column-major glm.
 //
 // Errors: creation failures (no display, shader compile/link errors, incomplete framebuffer)
 // throw fenestra::InvalidStateError with the GL/GLFW message.

@@ -1,6 +1,6 @@
 #include "render/preview_renderer.h"
 
-#include "algo/facade_export.h"
+#include "algo/photo/facade_export.h"
 
 #include <epoxy/gl.h>
 

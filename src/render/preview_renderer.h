@@ -1,6 +1,6 @@
 #pragma once
 // The live 2.5-D preview (Musialski et al. 2012, Fig. 10 g): every leaf extruded by its depth with
-// side walls, textured with the photo (algo/facade_export.h's extrudeFacade, the geometry the OBJ
+// side walls, textured with the photo (algo/photo/facade_export.h's extrudeFacade, the geometry the OBJ
 // export writes), lit by one light, seen by an OrbitCamera. The mesh of a façade is rebuilt only
 // when the document revision changes, so a depth edit shows in the next frame.
 

@@ -1,5 +1,5 @@
 #include "algo/algo_actions.h"
-#include "algo/facade_export.h"
+#include "algo/photo/facade_export.h"
 #include "algo/image.h"
 #include "model/actions/script.h"
 #include "model/atomic_file.h"

@@ -1,7 +1,7 @@
 // Automatic façade split on procedural façades with known window rows and columns.
-#include "algo/auto_split.h"
+#include "algo/photo/auto_split.h"
 
-#include "algo/facade_generator.h"
+#include "algo/photo/facade_generator.h"
 #include "model/error.h"
 
 #include <gtest/gtest.h>

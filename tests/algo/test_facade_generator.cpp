@@ -1,5 +1,5 @@
 // The procedural façade generator: truth consistent with the pixels, determinism, bundled sample.
-#include "algo/facade_generator.h"
+#include "algo/photo/facade_generator.h"
 
 #include "algo/image.h"
 #include "model/atomic_file.h"

@@ -1,5 +1,5 @@
 // 1-D Potts DP against exhaustive search over all labelings.
-#include "algo/potts_dp.h"
+#include "algo/photo/potts_dp.h"
 
 #include "model/error.h"
 

@@ -1,5 +1,5 @@
 // Exact WPGMA (nearest-neighbour chain) against the naive O(n^3) procedure it must reproduce.
-#include "algo/wpgma.h"
+#include "algo/photo/wpgma.h"
 
 #include "model/error.h"
 

@@ -3,7 +3,7 @@
 // and one test that drives the real window with xdotool under Xvfb.
 #include "app/studio.h"
 
-#include "algo/facade_generator.h"
+#include "algo/photo/facade_generator.h"
 #include "common/small_facade.h"
 #include "model/atomic_file.h"
 #include "model/project_file.h"

@@ -3,7 +3,7 @@
 // windows of 60×70 at known rows. Each suite picks its own noise (the render baselines were made
 // with the generator's default).
 
-#include "algo/facade_generator.h"
+#include "algo/photo/facade_generator.h"
 
 namespace fenestra::test {
 

@@ -6,7 +6,7 @@
 #include "render_test_util.h"
 
 #include "algo/algo_actions.h"
-#include "algo/facade_generator.h"
+#include "algo/photo/facade_generator.h"
 #include "common/small_facade.h"
 #include "model/error.h"
 

@@ -1,4 +1,4 @@
-#include "algo/meta_image.h"
+#include "algo/photo/meta_image.h"
 
 #include "model/error.h"
 

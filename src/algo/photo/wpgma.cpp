@@ -1,4 +1,4 @@
-#include "algo/wpgma.h"
+#include "algo/photo/wpgma.h"
 
 #include "model/error.h"
 

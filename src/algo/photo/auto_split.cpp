@@ -1,7 +1,7 @@
-#include "algo/auto_split.h"
+#include "algo/photo/auto_split.h"
 
-#include "algo/potts_dp.h"
-#include "algo/wpgma.h"
+#include "algo/photo/potts_dp.h"
+#include "algo/photo/wpgma.h"
 #include "model/error.h"
 
 #include <Eigen/Core>

@@ -1,4 +1,4 @@
-#include "algo/facade_generator.h"
+#include "algo/photo/facade_generator.h"
 
 #include "model/atomic_file.h"
 #include "model/error.h"

@@ -1,4 +1,4 @@
-#include "algo/potts_dp.h"
+#include "algo/photo/potts_dp.h"
 
 #include "model/error.h"
 

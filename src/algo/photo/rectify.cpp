@@ -1,4 +1,4 @@
-#include "algo/rectify.h"
+#include "algo/photo/rectify.h"
 
 #include "model/error.h"
 

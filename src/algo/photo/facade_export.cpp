@@ -1,4 +1,4 @@
-#include "algo/facade_export.h"
+#include "algo/photo/facade_export.h"
 
 #include "algo/image.h"
 #include "model/atomic_file.h"
