@@ -4,6 +4,8 @@
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/install-deps.sh"
+"$root/scripts/install-oracles.sh"
+export FENESTRA_REQUIRE_ORACLES=1
 "$root/scripts/build.sh"
 cd "${FENESTRA_BUILD_DIR:-$root/build}"
 ctest --output-on-failure -j "${FENESTRA_JOBS:-$(nproc)}" --timeout 900
