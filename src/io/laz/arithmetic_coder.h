@@ -1,0 +1,279 @@
+#pragma once
+// LASzip's adaptive arithmetic (range) coder, written from the format's description: a 32-bit
+// range coder with byte-wise renormalisation, adaptive multi-symbol models (with a lookup table
+// for fast decoding) and adaptive bit models. Every LAZ item codec (compressor 1, 2 and 3) is
+// built on these, so the bit-exact behaviour of LASzip's ArithmeticDecoder / ArithmeticEncoder /
+// ArithmeticModel / ArithmeticBitModel is the contract here: the same models updated at the same
+// moments, the same renormalisation, the same final bytes.
+//
+// The decoder reads from a memory span (a chunk, or one layer of a compressor-3 chunk). Reading
+// past the end of the span never touches memory outside it: the decoder feeds zero bytes and
+// remembers that it overran (overran()); a caller checks that after a chunk and reports the chunk
+// as corrupt/truncated. Every decode call does bounded work, so garbage input cannot loop forever.
+//
+// The encoder appends to a std::vector<uint8_t> it owns; done() flushes the final bytes exactly as
+// LASzip does (so decoders that read a few bytes ahead stay in sync) and bytes() hands them out.
+//
+// Hot paths are inline (header-only) because item codecs call them several times per field.
+
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <vector>
+
+namespace fenestra::laz {
+
+// Constants of LASzip's coder (they define the bit stream; do not change).
+inline constexpr uint32_t kAcBufferSize = 1024;
+inline constexpr uint32_t kAcMinLength = 0x01000000u;  // renormalise when length drops below 2^24
+inline constexpr uint32_t kAcMaxLength = 0xFFFFFFFFu;
+inline constexpr uint32_t kBmLengthShift = 13;  // bit model probabilities have 13 bits
+inline constexpr uint32_t kBmMaxCount = 1u << kBmLengthShift;
+inline constexpr uint32_t kDmLengthShift = 15;  // symbol model probabilities have 15 bits
+inline constexpr uint32_t kDmMaxCount = 1u << kDmLengthShift;
+
+/// Adaptive model of a binary event (LASzip's ArithmeticBitModel). Starts at probability 1/2 and
+/// re-estimates the probability of a 0 after a growing number of coded bits (4, 6, 9, ... up to 64).
+class BitModel {
+public:
+    BitModel() { reset(); }
+    /// Back to the initial state (LASzip's init()); item codecs reset models at every chunk.
+    void reset();
+
+    // State, public for the coder (the coder and the model form one algorithm).
+    uint32_t bit0Count, bitCount, bit0Prob, bitsUntilUpdate, updateCycle;
+    void update();
+};
+
+/// Adaptive model of `symbols` events, 2..2048 (LASzip's ArithmeticModel). Symbols of models with
+/// more than 16 symbols are decoded through a lookup table of 2^k entries.
+class SymbolModel {
+public:
+    explicit SymbolModel(uint32_t symbols = 2);
+    SymbolModel(const SymbolModel&) = default;
+    SymbolModel& operator=(const SymbolModel&) = default;
+    SymbolModel(SymbolModel&&) noexcept = default;
+    SymbolModel& operator=(SymbolModel&&) noexcept = default;
+
+    /// Back to uniform counts (LASzip's init(0)); called at the start of every chunk.
+    void reset();
+    uint32_t symbols() const { return m_symbols; }
+
+    // State used by the coder.
+    std::vector<uint32_t> distribution, symbolCount, decoderTable;
+    uint32_t totalCount = 0, updateCycle = 0, symbolsUntilUpdate = 0, lastSymbol = 0;
+    uint32_t tableSize = 0, tableShift = 0;
+    void update();
+
+private:
+    uint32_t m_symbols;
+};
+
+/// Decoder over a byte span. init() reads the first 4 bytes (LASzip's init(instream)).
+class ArithmeticDecoder {
+public:
+    ArithmeticDecoder() = default;
+    ArithmeticDecoder(const uint8_t* data, size_t size) { start(data, size); }
+    /// Points the decoder at `data` and reads the initial 4 bytes (fewer available: zero-filled and
+    /// overran() becomes true).
+    void start(const uint8_t* data, size_t size) {
+        m_data = data;
+        m_end = data + size;
+        m_cur = data;
+        m_overran = false;
+        m_length = kAcMaxLength;
+        m_value = (uint32_t(nextByte()) << 24);
+        m_value |= (uint32_t(nextByte()) << 16);
+        m_value |= (uint32_t(nextByte()) << 8);
+        m_value |= uint32_t(nextByte());
+    }
+
+    /// True when the decoder needed bytes beyond the end of its span: the data was cut or corrupt.
+    bool overran() const { return m_overran; }
+    /// Bytes consumed so far from the span (position of the next byte to read).
+    size_t consumed() const { return size_t(m_cur - m_data); }
+
+    uint32_t decodeBit(BitModel& m) {
+        uint32_t x = m.bit0Prob * (m_length >> kBmLengthShift);
+        uint32_t sym = (m_value >= x);
+        if (sym == 0) {
+            m_length = x;
+            ++m.bit0Count;
+        } else {
+            m_value -= x;
+            m_length -= x;
+        }
+        if (m_length < kAcMinLength) renormalize();
+        if (--m.bitsUntilUpdate == 0) m.update();
+        return sym;
+    }
+
+    uint32_t decodeSymbol(SymbolModel& m);
+
+    /// Raw bits without a model, 1..32 bits (LASzip's readBits; more than 19 bits split in two).
+    uint32_t readBits(uint32_t bits) {
+        if (bits > 19) {
+            uint32_t lower = readShort();
+            bits -= 16;
+            uint32_t upper = readBits(bits) << 16;
+            return upper | lower;
+        }
+        m_length >>= bits;
+        uint32_t sym = m_value / m_length;
+        m_value -= m_length * sym;
+        if (m_length < kAcMinLength) renormalize();
+        return sym;
+    }
+    uint32_t readBit() {
+        m_length >>= 1;
+        uint32_t sym = m_value / m_length;
+        m_value -= m_length * sym;
+        if (m_length < kAcMinLength) renormalize();
+        return sym;
+    }
+    uint32_t readShort() {
+        m_length >>= 16;
+        uint32_t sym = m_value / m_length;
+        m_value -= m_length * sym;
+        if (m_length < kAcMinLength) renormalize();
+        return sym & 0xFFFFu;  // corrupt input can make sym exceed 16 bits
+    }
+    uint32_t readInt() {
+        uint32_t lower = readShort();
+        uint32_t upper = readShort();
+        return (upper << 16) | lower;
+    }
+    uint64_t readInt64() {
+        uint64_t lower = readInt();
+        uint64_t upper = readInt();
+        return (upper << 32) | lower;
+    }
+    float readFloat() {
+        uint32_t u = readInt();
+        float f;
+        std::memcpy(&f, &u, 4);
+        return f;
+    }
+    double readDouble() {
+        uint64_t u = readInt64();
+        double d;
+        std::memcpy(&d, &u, 8);
+        return d;
+    }
+
+private:
+    uint8_t nextByte() {
+        if (m_cur < m_end) return *m_cur++;
+        m_overran = true;
+        return 0;
+    }
+    void renormalize() {
+        do {
+            m_value = (m_value << 8) | nextByte();
+        } while ((m_length <<= 8) < kAcMinLength);
+    }
+
+    const uint8_t* m_data = nullptr;
+    const uint8_t* m_cur = nullptr;
+    const uint8_t* m_end = nullptr;
+    uint32_t m_value = 0, m_length = kAcMaxLength;
+    bool m_overran = false;
+};
+
+/// Encoder appending to its own byte vector. Call done() once at the end of a chunk (or layer).
+class ArithmeticEncoder {
+public:
+    ArithmeticEncoder() { restart(); }
+    /// Empties the output and resets the interval (start of a new chunk/layer).
+    void restart() {
+        m_out.clear();
+        m_base = 0;
+        m_length = kAcMaxLength;
+    }
+
+    void encodeBit(BitModel& m, uint32_t bit) {
+        uint32_t x = m.bit0Prob * (m_length >> kBmLengthShift);
+        if (bit == 0) {
+            m_length = x;
+            ++m.bit0Count;
+        } else {
+            uint32_t initBase = m_base;
+            m_base += x;
+            m_length -= x;
+            if (initBase > m_base) propagateCarry();
+        }
+        if (m_length < kAcMinLength) renormalize();
+        if (--m.bitsUntilUpdate == 0) m.update();
+    }
+
+    void encodeSymbol(SymbolModel& m, uint32_t sym);
+
+    void writeBits(uint32_t bits, uint32_t value) {
+        if (bits > 19) {
+            writeShort(value & 0xFFFFu);
+            value >>= 16;
+            bits -= 16;
+        }
+        uint32_t initBase = m_base;
+        m_length >>= bits;
+        m_base += value * m_length;
+        if (initBase > m_base) propagateCarry();
+        if (m_length < kAcMinLength) renormalize();
+    }
+    void writeBit(uint32_t bit) { writeBits(1, bit); }
+    void writeShort(uint32_t value) {
+        uint32_t initBase = m_base;
+        m_length >>= 16;
+        m_base += value * m_length;
+        if (initBase > m_base) propagateCarry();
+        if (m_length < kAcMinLength) renormalize();
+    }
+    void writeInt(uint32_t value) {
+        writeShort(value & 0xFFFFu);
+        writeShort(value >> 16);
+    }
+    void writeInt64(uint64_t value) {
+        writeInt(uint32_t(value));
+        writeInt(uint32_t(value >> 32));
+    }
+    void writeFloat(float f) {
+        uint32_t u;
+        std::memcpy(&u, &f, 4);
+        writeInt(u);
+    }
+    void writeDouble(double d) {
+        uint64_t u;
+        std::memcpy(&u, &d, 8);
+        writeInt64(u);
+    }
+
+    /// Flushes the interval: after this, bytes() is the complete coded stream.
+    void done();
+    const std::vector<uint8_t>& bytes() const { return m_out; }
+    std::vector<uint8_t>& bytes() { return m_out; }
+
+private:
+    void propagateCarry() {
+        // A carry out of base adds one to the bytes already written: 0xFF bytes become 0 and
+        // carry on to the previous byte.
+        for (size_t i = m_out.size(); i-- > 0;) {
+            if (m_out[i] == 0xFF) {
+                m_out[i] = 0;
+            } else {
+                ++m_out[i];
+                return;
+            }
+        }
+    }
+    void renormalize() {
+        do {
+            m_out.push_back(uint8_t(m_base >> 24));
+            m_base <<= 8;
+        } while ((m_length <<= 8) < kAcMinLength);
+    }
+
+    std::vector<uint8_t> m_out;
+    uint32_t m_base = 0, m_length = kAcMaxLength;
+};
+
+}  // namespace fenestra::laz
