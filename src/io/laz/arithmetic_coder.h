@@ -168,6 +168,11 @@ private:
         return 0;
     }
     void renormalize() {
+        if (m_length == 0) {  // impossible for valid streams; corrupt ones must not loop forever
+            m_overran = true;
+            m_length = kAcMaxLength;
+            return;
+        }
         do {
             m_value = (m_value << 8) | nextByte();
         } while ((m_length <<= 8) < kAcMinLength);
@@ -275,5 +280,71 @@ private:
     std::vector<uint8_t> m_out;
     uint32_t m_base = 0, m_length = kAcMaxLength;
 };
+
+// ---- inline hot paths -------------------------------------------------------------------------
+
+inline uint32_t ArithmeticDecoder::decodeSymbol(SymbolModel& m) {
+    uint32_t sym, x, y = m_length;
+    const uint32_t* dist = m.distribution.data();
+    if (!m.decoderTable.empty()) {
+        // Table lookup narrows the search to a few symbols, bisection finishes it.
+        m_length >>= kDmLengthShift;
+        uint32_t dv = m_value / m_length;
+        uint32_t t = dv >> m.tableShift;
+        if (t > m.tableSize) t = m.tableSize;  // only corrupt input gets here (value >= length)
+        sym = m.decoderTable[t];
+        uint32_t n = m.decoderTable[t + 1] + 1;
+        while (n > sym + 1) {
+            uint32_t k = (sym + n) >> 1;
+            if (dist[k] > dv)
+                n = k;
+            else
+                sym = k;
+        }
+        x = dist[sym] * m_length;
+        if (sym != m.lastSymbol) y = dist[sym + 1] * m_length;
+    } else {
+        // Small alphabets: bisection over the cumulative distribution with multiplications only.
+        x = sym = 0;
+        m_length >>= kDmLengthShift;
+        uint32_t n = m.symbols();
+        uint32_t k = n >> 1;
+        do {
+            uint32_t z = m_length * dist[k];
+            if (z > m_value) {
+                n = k;
+                y = z;
+            } else {
+                sym = k;
+                x = z;
+            }
+        } while ((k = (sym + n) >> 1) != sym);
+    }
+    m_value -= x;
+    m_length = y - x;
+    if (m_length < kAcMinLength) renormalize();
+    ++m.symbolCount[sym];
+    if (--m.symbolsUntilUpdate == 0) m.update();
+    return sym;
+}
+
+inline void ArithmeticEncoder::encodeSymbol(SymbolModel& m, uint32_t sym) {
+    uint32_t x, initBase = m_base;
+    if (sym == m.lastSymbol) {
+        // The last symbol's interval ends at the top: no second product needed.
+        x = m.distribution[sym] * (m_length >> kDmLengthShift);
+        m_base += x;
+        m_length -= x;
+    } else {
+        m_length >>= kDmLengthShift;
+        x = m.distribution[sym] * m_length;
+        m_base += x;
+        m_length = m.distribution[sym + 1] * m_length - x;
+    }
+    if (initBase > m_base) propagateCarry();
+    if (m_length < kAcMinLength) renormalize();
+    ++m.symbolCount[sym];
+    if (--m.symbolsUntilUpdate == 0) m.update();
+}
 
 }  // namespace fenestra::laz

@@ -48,4 +48,108 @@ private:
     std::vector<SymbolModel> m_correctors;  // index k-1 for k = 1 .. corrBits
 };
 
+// ---- inline hot paths -------------------------------------------------------------------------
+
+inline IntegerCompressor::IntegerCompressor(uint32_t bits, uint32_t contexts, uint32_t bitsHigh, uint32_t range)
+    : m_bits(bits), m_contexts(contexts), m_bitsHigh(bitsHigh), m_range(range) {
+    if (range) {
+        // Values in [0, range): the corrector needs ceil(log2(range)) bits and wraps around range.
+        m_corrBits = 0;
+        m_corrRange = range;
+        while (range) {
+            range >>= 1;
+            ++m_corrBits;
+        }
+        if (m_corrRange == (1u << (m_corrBits - 1))) --m_corrBits;
+        m_corrMin = -int32_t(m_corrRange / 2);
+        m_corrMax = int32_t(int64_t(m_corrMin) + m_corrRange - 1);
+    } else if (bits && bits < 32) {
+        m_corrBits = bits;
+        m_corrRange = 1u << bits;
+        m_corrMin = -int32_t(m_corrRange / 2);
+        m_corrMax = int32_t(int64_t(m_corrMin) + m_corrRange - 1);
+    } else {
+        m_corrBits = 32;
+        m_corrRange = 0;  // full 32-bit: differences wrap naturally
+        m_corrMin = INT32_MIN;
+        m_corrMax = INT32_MAX;
+    }
+    m_kModels.assign(contexts, SymbolModel(m_corrBits + 1));
+    m_correctors.reserve(m_corrBits);
+    for (uint32_t i = 1; i <= m_corrBits; ++i) m_correctors.emplace_back(1u << (i <= bitsHigh ? i : bitsHigh));
+}
+
+inline void IntegerCompressor::reset() {
+    for (SymbolModel& m : m_kModels) m.reset();
+    m_corrector0.reset();
+    for (SymbolModel& m : m_correctors) m.reset();
+    m_k = 0;
+}
+
+inline void IntegerCompressor::compress(ArithmeticEncoder& enc, int32_t pred, int32_t real, uint32_t context) {
+    // Difference folded into [corrMin, corrMax] (wrap-around arithmetic, as LASzip's I32 maths).
+    int32_t corr = int32_t(uint32_t(real) - uint32_t(pred));
+    if (corr < m_corrMin)
+        corr = int32_t(uint32_t(corr) + m_corrRange);
+    else if (corr > m_corrMax)
+        corr = int32_t(uint32_t(corr) - m_corrRange);
+    writeCorrector(enc, corr, m_kModels[context]);
+}
+
+inline int32_t IntegerCompressor::decompress(ArithmeticDecoder& dec, int32_t pred, uint32_t context) {
+    int32_t real = int32_t(uint32_t(pred) + uint32_t(readCorrector(dec, m_kModels[context])));
+    if (real < 0)
+        real = int32_t(uint32_t(real) + m_corrRange);
+    else if (uint32_t(real) >= m_corrRange)
+        real = int32_t(uint32_t(real) - m_corrRange);
+    return real;
+}
+
+inline void IntegerCompressor::writeCorrector(ArithmeticEncoder& enc, int32_t c, SymbolModel& kModel) {
+    // k: the smallest band [-(2^k - 1), 2^k] containing c.
+    uint32_t c1 = c <= 0 ? uint32_t(0) - uint32_t(c) : uint32_t(c) - 1;
+    uint32_t k = 0;
+    while (c1) {
+        c1 >>= 1;
+        ++k;
+    }
+    m_k = k;
+    enc.encodeSymbol(kModel, k);
+    if (k == 0) {
+        enc.encodeBit(m_corrector0, uint32_t(c));  // c is 0 or 1
+        return;
+    }
+    // Position of c inside its band as a k-bit number: negatives map to the lower half.
+    const uint32_t mask = k < 32 ? (1u << k) - 1 : 0u;  // LASzip's (1<<32)-1 is 0 on x86
+    uint32_t v = c < 0 ? uint32_t(c) + mask : uint32_t(c) - 1;
+    if (k <= m_bitsHigh) {
+        enc.encodeSymbol(m_correctors[k - 1], v);
+    } else {
+        // Top bitsHigh bits through the model, the low k - bitsHigh bits raw.
+        const uint32_t k1 = k - m_bitsHigh;
+        const uint32_t low = v & ((1u << k1) - 1);
+        enc.encodeSymbol(m_correctors[k - 1], v >> k1);
+        enc.writeBits(k1, low);
+    }
+}
+
+inline int32_t IntegerCompressor::readCorrector(ArithmeticDecoder& dec, SymbolModel& kModel) {
+    const uint32_t k = dec.decodeSymbol(kModel);
+    m_k = k;
+    if (k == 0) return int32_t(dec.decodeBit(m_corrector0));
+    uint32_t v;
+    if (k <= m_bitsHigh) {
+        v = dec.decodeSymbol(m_correctors[k - 1]);
+    } else {
+        const uint32_t k1 = k - m_bitsHigh;
+        v = dec.decodeSymbol(m_correctors[k - 1]);
+        v = (v << k1) | dec.readBits(k1);
+    }
+    // Back from the k-bit position to the signed band.
+    if (v >= (1u << (k - 1)))
+        return int32_t(v + 1);
+    const uint32_t mask = k < 32 ? (1u << k) - 1 : 0u;
+    return int32_t(v - mask);
+}
+
 }  // namespace fenestra::laz

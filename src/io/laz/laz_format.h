@@ -152,6 +152,9 @@ public:
     /// (pointCount * recordLength bytes). Throws ChunkDataError. Models are reset per chunk, so
     /// chunks can be decoded in any order by any instance.
     virtual void decodeChunk(const uint8_t* data, std::size_t size, uint64_t pointCount, uint8_t* out) = 0;
+    /// Bytes the last decodeChunk consumed (0: unknown). Lets the file layer walk a file whose
+    /// chunk table is missing: the next chunk starts where this one ended. Optional.
+    virtual uint64_t lastChunkBytes() const { return 0; }
 };
 
 /// Encodes whole chunks. One instance per thread.
