@@ -1,0 +1,23 @@
+# FENESTRA_SANITIZE: every target (ours, the tests, the apps) built with ASan + UBSan, any UBSan
+# report fatal, so a ctest run in such a build dir has zero reports or fails (scripts/test.sh runs
+# one in CI, docs/reliability.md). FENESTRA_FUZZ adds libFuzzer's coverage instrumentation to the
+# same objects, so one clang build serves both the sanitized suite and the fuzz_<format> targets.
+if(FENESTRA_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "FENESTRA_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
+  endif()
+  set(FENESTRA_SANITIZE ON CACHE BOOL "" FORCE)
+endif()
+if(FENESTRA_SANITIZE)
+  set(_fenestra_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    # -fsanitize=function flags calls through C callback pointers of libraries built without RTTI
+    # (GLFW, Mesa); it is not a defect of the calls themselves.
+    list(APPEND _fenestra_sanitizers -fno-sanitize=function)
+  endif()
+  add_compile_options(${_fenestra_sanitizers})
+  add_link_options(${_fenestra_sanitizers})
+  if(FENESTRA_FUZZ)
+    add_compile_options(-fsanitize=fuzzer-no-link)
+  endif()
+endif()

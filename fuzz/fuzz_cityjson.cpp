@@ -1,0 +1,9 @@
+// libFuzzer target: CityJSON.
+#include "fuzz_input.h"
+#include "io/mesh_io.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    const std::string& path = fenestra::fuzz::writeInput(data, size, ".city.json");
+    fenestra::fuzz::expectOnlyFenestraErrors([&] { (void)fenestra::readMesh(path); });
+    return 0;
+}

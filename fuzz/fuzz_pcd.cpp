@@ -1,0 +1,9 @@
+// libFuzzer target: PCD point clouds (ascii, binary).
+#include "fuzz_input.h"
+#include "io/point_cloud_io.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    const std::string& path = fenestra::fuzz::writeInput(data, size, ".pcd");
+    fenestra::fuzz::expectOnlyFenestraErrors([&] { (void)fenestra::readPointCloud(path); });
+    return 0;
+}
