@@ -5,13 +5,12 @@
 // The file is read with positioned reads (pread), never mapped, so a streaming visit of a large file
 // holds the chunk table, one chunk's compressed bytes and one chunk's records, nothing more.
 //
-// Damaged files: when the chunk table is missing (offset -1 / 0, or pointing outside the file), its
-// bytes are garbage, or the file was cut, the reader recovers what it can: chunk offsets are
-// reconstructed by walking from the start of the point data only where sizes are known, so a file
-// without a usable table is decoded as far as possible (compressor 1: the single stream; fixed-size
-// chunks: by decoding chunk after chunk and locating the next chunk from the bytes consumed is not
-// possible in general, so the complete prefix is the first chunk only unless the table is valid).
-// `damage()` says what could not be read; readable points are counted in readablePoints().
+// Damaged files: when the chunk table is missing (offset 0 / -1 without a trailing pointer), points
+// outside the file, is garbage, or disagrees with the header's point count, the reader recovers what
+// it can: with fixed-size chunks it walks the chunks from the start of the point data (each chunk
+// ends where its decoder stopped reading), as far as they decode; with variable-size chunks it
+// cannot locate chunks without the table. chunks() then lists the chunks found, readablePoints()
+// counts their points and damage() says what is missing. Intact files have an empty damage().
 //
 // Errors (constructor): IoError (cannot open/read), ParseError (not LAS, truncated header/VLRs,
 // malformed LASzip VLR, naming the file and byte), UnsupportedError (not compressed, unknown
@@ -68,14 +67,18 @@ public:
     /// Visits every readable chunk in file order, one at a time: `visit(records, count, firstPoint)`.
     /// Memory: one chunk. Returns the points visited. Throws ParseError on a chunk that fails to
     /// decode (after visiting the chunks before it).
+    /// With `damageOut`, a chunk that fails to decode ends the visit instead of throwing and its
+    /// error message is stored there (what `info` reports for a damaged file).
     using ChunkVisitor = std::function<void(const uint8_t* records, uint64_t count, uint64_t firstPoint)>;
-    uint64_t forEachChunk(const ChunkVisitor& visit) const;
+    uint64_t forEachChunk(const ChunkVisitor& visit, std::string* damageOut = nullptr) const;
 
     /// All readable points' records in file order, chunks decoded on `threads` threads (0: all cores).
     std::vector<uint8_t> decodeAll(unsigned threads = 0) const;
 
 private:
     void readChunkTable();
+    void walkChunks(uint64_t chunksStart, uint64_t dataEnd, const std::string& why);
+    [[noreturn]] void chunkError(std::size_t index, uint64_t offset, const std::string& problem) const;
 
     std::string m_path;
     int m_fd = -1;
