@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 
 using namespace fenestra;
 using namespace fenestra::sculpt;
@@ -494,4 +495,183 @@ TEST(Sculpt, RotatedWallWithBalconies) {
     EXPECT_EQ(r.stats.path, "corefinement (staged)") << r.stats.fallbackReason;
     expectOk(r.mesh, "rotated balconies");
     EXPECT_NEAR(meshVolume(r.mesh), kWallVolume - 2 * 1.2 * 1.5 * 0.5 + 2 * 0.725, 1e-9 * kWallVolume) << r.stats.path;
+}
+
+// ---- face semantics through sculpting (issue 13) and val3dity-style validity ----------------------
+
+namespace {
+
+glm::dvec3 areaVector(const Mesh& m, const std::vector<std::uint32_t>& f) {
+    glm::dvec3 n(0.0);
+    for (std::size_t i = 0; i < f.size(); ++i) n += glm::cross(m.vertices[f[i]], m.vertices[f[(i + 1) % f.size()]]);
+    return 0.5 * n;
+}
+
+std::map<std::string, double> labelAreas(const Mesh& m) {
+    std::map<std::string, double> a;
+    for (std::size_t f = 0; f < m.faces.size(); ++f) a[m.faceLabels[f]] += glm::length(areaVector(m, m.faces[f]));
+    return a;
+}
+
+struct Opening {
+    double area = 0.0;
+    glm::dvec3 centroid{0.0};  // area-weighted
+    glm::dvec3 normal{0.0};    // area vector / area
+    std::string label;
+};
+
+// The opening backs of a result per element.
+std::map<int, Opening> openingBacks(const SculptResult& r) {
+    std::map<int, Opening> out;
+    for (std::size_t f = 0; f < r.mesh.faces.size(); ++f) {
+        if (r.origins[f].kind != FaceOrigin::Kind::OpeningBack) continue;
+        const auto& fv = r.mesh.faces[f];
+        const glm::dvec3 av = areaVector(r.mesh, fv);
+        glm::dvec3 c(0.0);
+        for (auto v : fv) c += r.mesh.vertices[v];
+        c /= static_cast<double>(fv.size());  // faces here are convex quads or triangles of one plane
+        Opening& o = out[r.origins[f].element];
+        const double a = glm::length(av);
+        o.centroid = (o.centroid * o.area + c * a) / (o.area + a);
+        o.area += a;
+        o.normal += av;
+        o.label = r.mesh.faceLabels[f];
+    }
+    for (auto& [e, o] : out) o.normal /= o.area;
+    return out;
+}
+
+}  // namespace
+
+// Three windows 1.2 × 1.5 m recessed 0.5 m and a door 1.0 × 2.2 m at the wall's foot recessed 0.4 m
+// on the 20 × 3 × 15 m wall: per element exactly one opening back of the template's area at the
+// template's position (Window / Door), the reveals WallSurface, the ground notched by the door, in
+// both boolean paths; the mesh passes every val3dity-style check.
+TEST(SculptSemantics, WindowsDoorsAndRevealsInBothPaths) {
+    auto els = windows(3, 1.2, 1.5);
+    PlacedElement door;
+    door.cpm = rect(1.0, 2.2, {code(SculptOp::Difference, 0.4, 0.0, SculptDirection::Into)});
+    door.frame = wallFrame();
+    door.position = {15.0, 0.0};
+    els.push_back(door);
+    ASSERT_EQ(openingKind(els[0]), OpeningKind::Window);
+    ASSERT_EQ(openingKind(door), OpeningKind::Door);
+    for (auto path : {SculptOptions::Path::Corefinement, SculptOptions::Path::Nef}) {
+        SculptOptions o;
+        o.path = path;
+        const auto r = sculpt::sculpt(kWall, els, o);
+        const std::string what = r.stats.path;
+        SCOPED_TRACE(what);
+        ASSERT_EQ(r.mesh.faceLabels.size(), r.mesh.faces.size());
+        ASSERT_EQ(r.origins.size(), r.mesh.faces.size());
+        EXPECT_EQ(r.stats.facesWithoutSource, 0u);
+        if (path == SculptOptions::Path::Corefinement) EXPECT_EQ(r.stats.facesAttributedGeometrically, 0u);  // all through the visitor
+        else EXPECT_GT(r.stats.facesAttributedGeometrically, 0u);
+        const MeshCheck c = checkMesh(r.mesh);
+        EXPECT_TRUE(c.ok()) << c.summary();
+        EXPECT_EQ(c.duplicateVertices, 0u);
+        EXPECT_LT(c.maxPlaneDistance, 1e-9);
+
+        const auto backs = openingBacks(r);
+        ASSERT_EQ(backs.size(), 4u);
+        for (int e = 0; e < 3; ++e) {
+            const Opening& o = backs.at(e);
+            EXPECT_EQ(o.label, "Window");
+            EXPECT_NEAR(o.area, 1.2 * 1.5, 1e-9);
+            const glm::dvec2 p = els[static_cast<std::size_t>(e)].position;
+            EXPECT_NEAR(o.centroid.x, p.x + 0.6, 1e-9);
+            EXPECT_NEAR(o.centroid.y, 0.5, 1e-9);  // the recess back, 0.5 m behind the wall plane y = 0
+            EXPECT_NEAR(o.centroid.z, p.y + 0.75, 1e-9);
+            EXPECT_NEAR(o.normal.y, -1.0, 1e-12);  // facing the street
+        }
+        const Opening& d = backs.at(3);
+        EXPECT_EQ(d.label, "Door");
+        EXPECT_NEAR(d.area, 1.0 * 2.2, 1e-9);
+        EXPECT_NEAR(d.centroid.x, 15.5, 1e-9);
+        EXPECT_NEAR(d.centroid.y, 0.4, 1e-9);
+        EXPECT_NEAR(d.centroid.z, 1.1, 1e-9);
+
+        double reveal = 0.0;
+        for (std::size_t f = 0; f < r.mesh.faces.size(); ++f)
+            if (r.origins[f].kind == FaceOrigin::Kind::Reveal) {
+                EXPECT_EQ(r.mesh.faceLabels[f], "WallSurface");
+                reveal += glm::length(areaVector(r.mesh, r.mesh.faces[f]));
+            }
+        // Windows: perimeter 5.4 m × 0.5 m each; the door: jambs and head (2.2 + 2.2 + 1.0) × 0.4 m,
+        // its sill lies in the ground plane and is no face.
+        EXPECT_NEAR(reveal, 3 * 5.4 * 0.5 + 5.4 * 0.4, 1e-9);
+        auto areas = labelAreas(r.mesh);
+        EXPECT_EQ(areas.size(), 5u);  // WallSurface, RoofSurface, GroundSurface, Window, Door
+        EXPECT_NEAR(areas["Window"], 3 * 1.8, 1e-9);
+        EXPECT_NEAR(areas["Door"], 2.2, 1e-9);
+        EXPECT_NEAR(areas["RoofSurface"], 60.0, 1e-9);
+        EXPECT_NEAR(areas["GroundSurface"], 60.0 - 1.0 * 0.4, 1e-9);
+        EXPECT_NEAR(areas["WallSurface"], 690.0 - 3 * 1.8 - 2.2 + 3 * 2.7 + 2.16, 1e-9);
+    }
+}
+
+// The coarse mesh's own labels win over the normal rule, and travel into the result.
+TEST(SculptSemantics, CoarseLabelsAreKept) {
+    Mesh m = kWall;
+    m.faceLabels = {"GroundSurface", "RoofSurface", "WallSurface", "ClosureSurface", "WallSurface", "WallSurface"};
+    const auto r = sculpt::sculpt(m, windows(2, 1.2, 1.5));
+    auto areas = labelAreas(r.mesh);
+    EXPECT_NEAR(areas["ClosureSurface"], 20.0 * 15.0, 1e-9);  // the back face y = 3
+    EXPECT_NEAR(areas["Window"], 2 * 1.8, 1e-9);
+    expectOk(r.mesh, "labelled coarse");
+}
+
+// Balconies (the paper's f2): the slab's walkable top and the hollow's floor are OuterFloorSurface,
+// the slab's underside and B3's head in the wall OuterCeilingSurface, the same in both paths and in
+// Algorithm 1's one-box-at-a-time order.
+TEST(SculptSemantics, BalconySurfaces) {
+    std::vector<PlacedElement> els;
+    for (int i = 0; i < 3; ++i) {
+        PlacedElement e;
+        e.cpm = rect(2.0, 1.2, balconyCodes());
+        e.frame = wallFrame();
+        e.position = {1.0 + 3.0 * i, 6.0};
+        els.push_back(e);
+    }
+    SculptOptions nef, seq;
+    nef.path = SculptOptions::Path::Nef;
+    seq.staged = false;
+    seq.path = SculptOptions::Path::Nef;
+    for (const auto& o : {SculptOptions{}, nef, seq}) {
+        const auto r = sculpt::sculpt(kWall, els, o);
+        SCOPED_TRACE(r.stats.path);
+        expectOk(r.mesh, r.stats.path);
+        EXPECT_EQ(r.stats.facesWithoutSource, 0u);
+        auto areas = labelAreas(r.mesh);
+        // Floor: hollow 1.9 × 0.5 (B2's floor 0.4 deep + B3's 0.1) + rim 2 × 0.5 − 1.9 × 0.45 = 1.095.
+        EXPECT_NEAR(areas["OuterFloorSurface"], 3 * 1.095, 1e-9);
+        // Ceiling: slab underside 2 × 0.5 + B3's head inside the wall 1.9 × 0.05 = 1.095.
+        EXPECT_NEAR(areas["OuterCeilingSurface"], 3 * 1.095, 1e-9);
+        EXPECT_EQ(areas.count("Window"), 0u);
+        for (std::size_t f = 0; f < r.mesh.faces.size(); ++f)
+            if (r.mesh.faceLabels[f].rfind("Outer", 0) == 0) EXPECT_EQ(r.origins[f].kind, FaceOrigin::Kind::Installation);
+    }
+}
+
+// checkMesh as val3dity: non-planar faces and duplicate vertices within the snap tolerance fail.
+TEST(Sculpt, CheckMeshPlanarityAndDuplicates) {
+    Mesh bent = kWall;
+    // The corner (20, 3, 15) raised 6 cm: the roof quad's vertices lie ±1.5 cm off its plane (a quarter
+    // of the lift each); the two walls at the corner only stretch in their planes.
+    bent.vertices[7].z += 0.06;
+    MeshCheck c = checkMesh(bent);
+    EXPECT_TRUE(c.solid()) << c.summary();
+    EXPECT_EQ(c.nonPlanarFaces, 1u) << c.summary();
+    EXPECT_NEAR(c.maxPlaneDistance, 0.015, 1e-3);
+    EXPECT_FALSE(c.ok());
+    Mesh slight = kWall;
+    slight.vertices[7].z += 0.02;  // ±5 mm: within val3dity's 1 cm
+    EXPECT_TRUE(checkMesh(slight).ok()) << checkMesh(slight).summary();
+    Mesh dup = kWall;
+    dup.vertices.push_back(dup.vertices[0] + glm::dvec3(0.0005, 0, 0));  // 0.5 mm from vertex 0, unused
+    c = checkMesh(dup);
+    EXPECT_EQ(c.duplicateVertices, 1u);
+    EXPECT_FALSE(c.ok());
+    dup.vertices.back() = dup.vertices[0] + glm::dvec3(0.002, 0, 0);  // 2 mm: distinct
+    EXPECT_EQ(checkMesh(dup).duplicateVertices, 0u);
 }

@@ -125,8 +125,9 @@ void forCandidatePairs(const std::vector<BoxShape>& shapes, double gap, F&& f) {
     }
 }
 
-// Appends the prism (with margin) to `m`, caps triangulated (ear clipping: caps may be non-convex).
-void appendBox(Mesh& m, const SculptBox& b, double margin) {
+// Appends the prism (with margin) to `m`, caps triangulated (ear clipping: caps may be non-convex);
+// `source` gets per triangle sourceBase + the prism face it belongs to (prismFaces order).
+void appendBox(Mesh& m, std::vector<std::uint32_t>& source, const SculptBox& b, double margin, std::uint32_t sourceBase) {
     const Mesh box = boxMesh(b, marginOf(b, margin));
     const auto base = static_cast<std::uint32_t>(m.vertices.size());
     m.vertices.insert(m.vertices.end(), box.vertices.begin(), box.vertices.end());
@@ -147,11 +148,15 @@ void appendBox(Mesh& m, const SculptBox& b, double margin) {
         m.faces.push_back({base + t[2], base + t[1], base + t[0]});
         m.faces.push_back({base + static_cast<std::uint32_t>(n) + t[0], base + static_cast<std::uint32_t>(n) + t[1],
                            base + static_cast<std::uint32_t>(n) + t[2]});
+        source.push_back(sourceBase);
+        source.push_back(sourceBase + 1);
     }
     for (std::size_t i = 2; i < box.faces.size(); ++i) {
         const auto& q = box.faces[i];
         m.faces.push_back({base + q[0], base + q[1], base + q[2]});
         m.faces.push_back({base + q[0], base + q[2], base + q[3]});
+        source.push_back(sourceBase + static_cast<std::uint32_t>(i));
+        source.push_back(sourceBase + static_cast<std::uint32_t>(i));
     }
 }
 
@@ -213,18 +218,20 @@ void triangulateFace(const Mesh& m, const std::vector<std::uint32_t>& f, std::ve
     for (std::size_t i = 1; i + 1 < f.size(); ++i) out.push_back({f[0], f[i], f[i + 1]});
 }
 
-detail::TriSoup soupOf(const Mesh& m) {
+// `source` (when given) gets per triangle the index of the face it came from.
+detail::TriSoup soupOf(const Mesh& m, std::vector<std::uint32_t>* source = nullptr) {
     detail::TriSoup s;
     s.points = m.vertices;
-    for (const auto& f : m.faces) {
+    for (std::size_t fi = 0; fi < m.faces.size(); ++fi) {
+        const auto& f = m.faces[fi];
         bool valid = f.size() >= 3;
         for (auto v : f) valid = valid && v < m.vertices.size();
-        if (valid) triangulateFace(m, f, s.triangles);
+        if (!valid) continue;
+        triangulateFace(m, f, s.triangles);
+        if (source) source->resize(s.triangles.size(), static_cast<std::uint32_t>(fi));
     }
     return s;
 }
-
-Mesh triangulated(const Mesh& m) { return meshOf(soupOf(m), m.origin); }
 
 struct Plan {
     std::vector<detail::Operand> operands;
@@ -233,7 +240,26 @@ struct Plan {
     std::string whySequential;
 };
 
-Plan plan(const std::vector<SculptBox>& boxes, double margin, bool staged) {
+// Source ids (sculpt_internal.h): 0 .. coarseFaces−1 the coarse faces, then per box its prism faces
+// (prismFaces order) from sourceBase[box].
+struct SourceTable {
+    std::size_t coarseFaces = 0;
+    std::vector<std::uint32_t> boxBase;  // per box
+    std::vector<std::uint32_t> boxOf;    // per box source id (index − coarseFaces) → box
+    std::size_t size() const { return coarseFaces + boxOf.size(); }
+};
+
+SourceTable sourceTable(std::size_t coarseFaces, const std::vector<SculptBox>& boxes) {
+    SourceTable t;
+    t.coarseFaces = coarseFaces;
+    for (std::size_t b = 0; b < boxes.size(); ++b) {
+        t.boxBase.push_back(static_cast<std::uint32_t>(t.size()));
+        t.boxOf.resize(t.boxOf.size() + boxes[b].base.size() + 2, static_cast<std::uint32_t>(b));
+    }
+    return t;
+}
+
+Plan plan(const std::vector<SculptBox>& boxes, const SourceTable& sources, double margin, bool staged) {
     Plan p;
     std::vector<BoxShape> shapes;
     shapes.reserve(boxes.size());
@@ -258,7 +284,7 @@ Plan plan(const std::vector<SculptBox>& boxes, double margin, bool staged) {
             detail::Operand op;
             op.op = b.op;
             op.stage = static_cast<std::size_t>(b.code);
-            appendBox(op.mesh, b, margin);
+            appendBox(op.mesh, op.source, b, margin, sources.boxBase[p.operands.size()]);
             p.operands.push_back(std::move(op));
         }
         return p;
@@ -291,10 +317,155 @@ Plan plan(const std::vector<SculptBox>& boxes, double margin, bool staged) {
                 operand.op = op;
                 operand.stage = k;
                 for (std::size_t i = 0; i < boxes.size(); ++i)
-                    if (static_cast<std::size_t>(boxes[i].code) == k && boxes[i].op == op && colour[i] == c) appendBox(operand.mesh, boxes[i], margin);
+                    if (static_cast<std::size_t>(boxes[i].code) == k && boxes[i].op == op && colour[i] == c)
+                        appendBox(operand.mesh, operand.source, boxes[i], margin, sources.boxBase[i]);
                 if (!operand.mesh.faces.empty()) p.operands.push_back(std::move(operand));
             }
     return p;
+}
+
+// ---- face provenance and labels (sculpt.h "Face semantics") ----------------------------------------
+
+struct InputTriangle {
+    glm::dvec3 a, b, c;
+    glm::dvec3 normal;  // unit, as the input face is oriented
+    std::uint32_t source = detail::kNoSource;
+    bool reversed = false;  // a difference operand: its faces appear turned inside out in the output
+};
+
+// The source of every output triangle that has none (all of them on the Nef path): the input
+// triangle whose plane it lies in and which contains its centroid. Candidates come from a hash grid
+// of the input triangles' bounding boxes. Among several: orientation as expected (reversed for a
+// difference operand) first, then the highest source id (the later box). Returns the number attributed.
+std::size_t attributeSources(detail::TriSoup& soup, const Mesh& coarseTris, const std::vector<std::uint32_t>& coarseSource,
+                             const std::vector<detail::Operand>& operands, std::size_t& withoutSource) {
+    soup.source.resize(soup.triangles.size(), detail::kNoSource);
+    std::vector<std::size_t> todo;
+    for (std::size_t t = 0; t < soup.triangles.size(); ++t)
+        if (soup.source[t] == detail::kNoSource) todo.push_back(t);
+    withoutSource = 0;
+    if (todo.empty()) return 0;
+    std::vector<InputTriangle> in;
+    const auto add = [&](const Mesh& m, const std::vector<std::uint32_t>& src, bool reversed) {
+        for (std::size_t f = 0; f < m.faces.size() && f < src.size(); ++f) {
+            const auto& fv = m.faces[f];
+            InputTriangle t;
+            t.a = m.vertices[fv[0]];
+            t.b = m.vertices[fv[1]];
+            t.c = m.vertices[fv[2]];
+            const glm::dvec3 n = glm::cross(t.b - t.a, t.c - t.a);
+            const double l = glm::length(n);
+            if (!(l > 0.0)) continue;
+            t.normal = n / l;
+            t.source = src[f];
+            t.reversed = reversed;
+            in.push_back(t);
+        }
+    };
+    add(coarseTris, coarseSource, false);
+    for (const auto& op : operands) add(op.mesh, op.source, op.op == SculptOp::Difference);
+    if (in.empty()) return 0;
+    glm::dvec3 lo(1e300), hi(-1e300);
+    for (const auto& t : in) {
+        lo = glm::min(lo, glm::min(t.a, glm::min(t.b, t.c)));
+        hi = glm::max(hi, glm::max(t.a, glm::max(t.b, t.c)));
+    }
+    const glm::dvec3 ext = hi - lo;
+    const double cell = std::max({ext.x, ext.y, ext.z, 1e-3}) / 64.0;
+    const auto cellOf = [&](const glm::dvec3& p) {
+        return glm::ivec3(glm::clamp(glm::floor((p - lo) / cell), glm::dvec3(0.0), glm::dvec3(1 << 20)));
+    };
+    const auto keyOf = [](const glm::ivec3& c) {
+        return (static_cast<std::uint64_t>(c.x) << 42) | (static_cast<std::uint64_t>(c.y) << 21) | static_cast<std::uint64_t>(c.z);
+    };
+    std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> grid;
+    constexpr double kPad = 1e-6;  // metres: output points are exact results rounded to double
+    for (std::uint32_t i = 0; i < in.size(); ++i) {
+        const auto& t = in[i];
+        const glm::ivec3 c0 = cellOf(glm::min(t.a, glm::min(t.b, t.c)) - kPad), c1 = cellOf(glm::max(t.a, glm::max(t.b, t.c)) + kPad);
+        for (int x = c0.x; x <= c1.x; ++x)
+            for (int y = c0.y; y <= c1.y; ++y)
+                for (int z = c0.z; z <= c1.z; ++z) grid[keyOf({x, y, z})].push_back(i);
+    }
+    std::size_t attributed = 0;
+    for (auto t : todo) {
+        const auto& tri = soup.triangles[t];
+        const glm::dvec3 &a = soup.points[tri[0]], &b = soup.points[tri[1]], &c = soup.points[tri[2]];
+        const glm::dvec3 n = glm::cross(b - a, c - a);
+        const double l = glm::length(n);
+        auto it = grid.find(keyOf(cellOf((a + b + c) / 3.0)));
+        if (!(l > 0.0) || it == grid.end()) {
+            ++withoutSource;
+            continue;
+        }
+        const glm::dvec3 un = n / l, centre = (a + b + c) / 3.0;
+        std::uint32_t best = detail::kNoSource;
+        bool bestOriented = false;
+        for (auto i : it->second) {
+            const InputTriangle& q = in[i];
+            const double cosine = glm::dot(q.normal, un);
+            if (std::abs(cosine) < 1.0 - 1e-6) continue;
+            if (std::abs(glm::dot(centre - q.a, q.normal)) > kPad) continue;
+            // Barycentric coordinates of the centroid in q's plane.
+            const glm::dvec3 e0 = q.b - q.a, e1 = q.c - q.a, w = centre - q.a;
+            const double d00 = glm::dot(e0, e0), d01 = glm::dot(e0, e1), d11 = glm::dot(e1, e1), d20 = glm::dot(w, e0), d21 = glm::dot(w, e1);
+            const double den = d00 * d11 - d01 * d01;
+            if (!(den > 0.0)) continue;
+            const double v = (d11 * d20 - d01 * d21) / den, u = (d00 * d21 - d01 * d20) / den;
+            const double eps = 1e-9;
+            if (v < -eps || u < -eps || u + v > 1.0 + eps) continue;
+            const bool oriented = (cosine < 0.0) == q.reversed;
+            if (best == detail::kNoSource || (oriented && !bestOriented) || (oriented == bestOriented && q.source > best)) {
+                best = q.source;
+                bestOriented = oriented;
+            }
+        }
+        if (best == detail::kNoSource) {
+            ++withoutSource;
+            continue;
+        }
+        soup.source[t] = best;
+        ++attributed;
+    }
+    return attributed;
+}
+
+constexpr double kSin10 = 0.17364817766693033;  // sin 10°
+constexpr double kCos10 = 0.98480775301220802;
+
+const char* labelByNormal(const glm::dvec3& n) {
+    if (n.z >= kSin10) return kRoofSurface;
+    if (n.z <= -kSin10) return kGroundSurface;
+    return kWallSurface;
+}
+
+// The label and origin of an output face with source `src` and unit outward normal `n`.
+std::string labelOf(std::uint32_t src, const glm::dvec3& n, const Mesh& coarse, const SourceTable& table, const std::vector<SculptBox>& boxes,
+                    FaceOrigin& origin) {
+    origin = FaceOrigin{};
+    if (src == detail::kNoSource) return labelByNormal(n);
+    if (src < table.coarseFaces) {
+        origin.coarseFace = static_cast<int>(src);
+        if (coarse.faceLabels.size() == coarse.faces.size() && !coarse.faceLabels[src].empty()) return coarse.faceLabels[src];
+        return labelByNormal(n);
+    }
+    const std::uint32_t b = table.boxOf[src - table.coarseFaces];
+    const SculptBox& box = boxes[b];
+    const std::uint32_t k = src - table.boxBase[b];  // prismFaces index
+    origin.element = box.element;
+    origin.box = static_cast<int>(b);
+    if (box.isOpening()) {
+        if (k == 1) {
+            origin.kind = FaceOrigin::Kind::OpeningBack;
+            return box.opening == OpeningKind::Door ? kDoor : kWindow;
+        }
+        origin.kind = FaceOrigin::Kind::Reveal;
+        return kWallSurface;
+    }
+    origin.kind = FaceOrigin::Kind::Installation;
+    if (n.z >= kCos10) return kOuterFloorSurface;
+    if (n.z <= -kCos10) return kOuterCeilingSurface;
+    return kWallSurface;
 }
 
 }  // namespace
@@ -310,17 +481,26 @@ double meshVolume(const Mesh& mesh) {
 }
 
 std::string MeshCheck::summary() const {
-    char buf[320];
+    char buf[480];
     std::snprintf(buf, sizeof buf,
-                  "%zu vertices, %zu faces: %s, %s, %s, %zu degenerate faces, %zu self-intersections, volume %.6g m3", vertices, faces,
+                  "%zu vertices, %zu faces: %s, %s, %s, %zu degenerate faces, %zu self-intersections, %zu non-planar faces (max %.3g m), "
+                  "%zu duplicate vertices, volume %.6g m3",
+                  vertices, faces,
                   closed() ? "closed" : (std::to_string(boundaryEdges) + " boundary edges").c_str(),
                   manifold() ? "2-manifold" : (std::to_string(nonManifoldEdges) + " non-manifold edges, " + std::to_string(nonManifoldVertices) + " non-manifold vertices").c_str(),
                   oriented() ? "oriented" : (std::to_string(misorientedEdges) + " misoriented edges").c_str(), degenerateFaces, selfIntersections,
-                  volume);
+                  nonPlanarFaces, maxPlaneDistance, duplicateVertices, volume);
     return buf;
 }
 
 MeshCheck checkMesh(const Mesh& mesh, bool selfIntersections) {
+    MeshCheckOptions o;
+    o.selfIntersections = selfIntersections;
+    return checkMesh(mesh, o);
+}
+
+MeshCheck checkMesh(const Mesh& mesh, const MeshCheckOptions& options) {
+    const bool selfIntersections = options.selfIntersections;
     MeshCheck c;
     c.vertices = mesh.vertices.size();
     c.faces = mesh.faces.size();
@@ -388,6 +568,52 @@ MeshCheck checkMesh(const Mesh& mesh, bool selfIntersections) {
             if (groups > 1) ++c.nonManifoldVertices;
         }
     }
+    // Planarity: distance of every vertex to the plane through the face's centroid with its Newell
+    // normal (val3dity fits a least-squares plane; for the near-planar faces in question both agree
+    // far below the 1 cm tolerance).
+    for (const auto& f : mesh.faces) {
+        if (f.size() < 4) continue;
+        bool okFace = true;
+        for (auto i : f) okFace = okFace && i < mesh.vertices.size();
+        if (!okFace) continue;
+        const glm::dvec3 n = newell(mesh.vertices, f);
+        const double len = glm::length(n);
+        if (!(len > 0.0)) continue;  // degenerate, counted above
+        glm::dvec3 centre(0.0);
+        for (auto i : f) centre += mesh.vertices[i];
+        centre /= static_cast<double>(f.size());
+        double worst = 0.0;
+        for (auto i : f) worst = std::max(worst, std::abs(glm::dot(mesh.vertices[i] - centre, n / len)));
+        c.maxPlaneDistance = std::max(c.maxPlaneDistance, worst);
+        if (worst > options.planarityTolerance) ++c.nonPlanarFaces;
+    }
+    // Duplicate vertices: a hash grid of cells of the snap tolerance; neighbours in the 27 cells.
+    if (options.snapTolerance > 0.0 && !mesh.vertices.empty()) {
+        const double cell = options.snapTolerance;
+        const auto keyOf = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
+            return (static_cast<std::uint64_t>(x & 0x1fffff) << 42) | (static_cast<std::uint64_t>(y & 0x1fffff) << 21) |
+                   static_cast<std::uint64_t>(z & 0x1fffff);
+        };
+        std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> grid;
+        grid.reserve(mesh.vertices.size());
+        const double tol2 = options.snapTolerance * options.snapTolerance;
+        for (std::uint32_t v = 0; v < mesh.vertices.size(); ++v) {
+            const glm::dvec3& p = mesh.vertices[v];
+            const auto ix = static_cast<std::int64_t>(std::floor(p.x / cell)), iy = static_cast<std::int64_t>(std::floor(p.y / cell)),
+                       iz = static_cast<std::int64_t>(std::floor(p.z / cell));
+            for (std::int64_t dx = -1; dx <= 1; ++dx)
+                for (std::int64_t dy = -1; dy <= 1; ++dy)
+                    for (std::int64_t dz = -1; dz <= 1; ++dz) {
+                        auto it = grid.find(keyOf(ix + dx, iy + dy, iz + dz));
+                        if (it == grid.end()) continue;
+                        for (auto w : it->second) {
+                            const glm::dvec3 d = mesh.vertices[w] - p;
+                            if (glm::dot(d, d) < tol2) ++c.duplicateVertices;
+                        }
+                    }
+            grid[keyOf(ix, iy, iz)].push_back(v);
+        }
+    }
     if (selfIntersections) c.selfIntersections = detail::countSelfIntersections(soupOf(mesh));
     c.volume = meshVolume(mesh);
     return c;
@@ -407,51 +633,69 @@ SculptResult sculpt(const Mesh& coarse, const std::vector<SculptBox>& boxes, con
     st.boxCount = boxes.size();
 
     auto t0 = Clock::now();
-    Plan pl = plan(boxes, options.margin, options.staged);
+    const SourceTable sources = sourceTable(coarse.faces.size(), boxes);
+    Plan pl = plan(boxes, sources, options.margin, options.staged);
     st.stageCount = pl.stages;
     st.operandCount = pl.operands.size();
     st.msPlan = msSince(t0);
     const std::string mode = pl.sequential ? "sequential: " + pl.whySequential : "staged";
-    const Mesh coarseTris = triangulated(coarse);
+    std::vector<std::uint32_t> coarseSource;
+    const Mesh coarseTris = meshOf(soupOf(coarse, &coarseSource), coarse.origin);
 
     detail::TriSoup soup;
     detail::BooleanTimes times;
-    // Merges (if asked) and checks (if asked) a boolean result; a merge that spoils a good mesh is
-    // dropped. Returns false with `why` when the result fails the checks.
-    // Checks (if asked) and merges (if asked) a boolean result. The full check runs on the boolean's
-    // own triangles (well shaped, so the self-intersection test is fast); the merge only
-    // re-triangulates planar regions inside their outlines (and verifies their areas), so the merged
-    // mesh gets the topological checks and must keep the volume. A merge that fails them is dropped.
-    // Returns false with `why` when the result fails the checks.
-    const auto finish = [&](const detail::TriSoup& s, std::string& why) {
+    // Labels the boolean's triangles (sources missing from the path are found geometrically), checks
+    // the triangles (if asked) and merges coplanar faces of one label (if asked). The full check runs
+    // on the boolean's own triangles (well shaped, so the self-intersection test is fast); the merge
+    // only re-triangulates planar regions inside their outlines (and verifies their areas), so the
+    // merged mesh gets the topological, planarity and duplicate checks and must keep the volume. A
+    // merge that fails them is dropped. Returns false with `why` when the triangles are not a solid.
+    const auto finish = [&](detail::TriSoup& s, std::string& why) {
         auto t1 = Clock::now();
+        st.facesAttributedGeometrically = attributeSources(s, coarseTris, coarseSource, pl.operands, st.facesWithoutSource);
         Mesh raw = meshOf(s, coarse.origin);
+        std::vector<FaceOrigin> rawOrigins(raw.faces.size());
+        raw.faceLabels.resize(raw.faces.size());
+        for (std::size_t f = 0; f < raw.faces.size(); ++f) {
+            const auto& t = s.triangles[f];
+            const glm::dvec3 n = glm::cross(s.points[t[1]] - s.points[t[0]], s.points[t[2]] - s.points[t[0]]);
+            const double l = glm::length(n);
+            raw.faceLabels[f] = labelOf(s.source[f], l > 0.0 ? n / l : n, coarse, sources, boxes, rawOrigins[f]);
+        }
+        st.msOutput += msSince(t1);
+        t1 = Clock::now();
         MeshCheck chk;
         if (options.checkOutput) {
             chk = checkMesh(raw);
             st.msCheck += msSince(t1);
-            if (!chk.ok()) {
+            if (!chk.solid()) {
                 why = "the output fails the checks: " + chk.summary();
                 return false;
             }
         }
         if (!options.mergeCoplanar) {
             result.mesh = std::move(raw);
+            result.origins = std::move(rawOrigins);
             return true;
         }
         t1 = Clock::now();
-        Mesh out = mergeCoplanarTriangles(raw);
+        std::vector<std::size_t> from;
+        Mesh out = mergeCoplanarTriangles(raw, 1e-3, 1e-7, &from);
         st.msOutput += msSince(t1);
         if (options.checkOutput) {
             t1 = Clock::now();
             const MeshCheck m = checkMesh(out, false);
             st.msCheck += msSince(t1);
             const bool same = std::abs(m.volume - chk.volume) <= 1e-9 * std::abs(chk.volume);
-            if (!m.closed() || !m.manifold() || !m.oriented() || m.degenerateFaces > 0 || !same) {
+            if (!m.closed() || !m.manifold() || !m.oriented() || m.degenerateFaces > 0 || !m.planar() || !same) {
                 st.note = "coplanar merge dropped (it gave: " + m.summary() + ")";
-                out = std::move(raw);
+                result.mesh = std::move(raw);
+                result.origins = std::move(rawOrigins);
+                return true;
             }
         }
+        result.origins.clear();
+        for (auto f : from) result.origins.push_back(rawOrigins[f]);
         result.mesh = std::move(out);
         return true;
     };
@@ -459,7 +703,7 @@ SculptResult sculpt(const Mesh& coarse, const std::vector<SculptBox>& boxes, con
     bool done = false;
     if (options.path != SculptOptions::Path::Nef) {
         std::string why;
-        if (detail::corefineAll(coarseTris, pl.operands, soup, why, times, options.exactConstructions)) {
+        if (detail::corefineAll(coarseTris, coarseSource, pl.operands, soup, why, times, options.exactConstructions)) {
             done = finish(soup, why);
             if (!done) why = "corefinement: " + why;
         }

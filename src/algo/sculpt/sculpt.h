@@ -64,10 +64,44 @@ struct SculptStats {
     double msCheck = 0.0;         // checkMesh of the output
     double msOutput = 0.0;        // conversion back to Mesh and coplanar merge
     double msTotal = 0.0;
+    std::size_t facesAttributedGeometrically = 0;  // output triangles whose source was found by geometry (all of them on the Nef path)
+    std::size_t facesWithoutSource = 0;            // output triangles no input face contains (labelled by their normal)
+};
+
+// ---- face semantics ---------------------------------------------------------------------------
+// Every face of a sculpt result is labelled (Mesh::faceLabels, CityGML 2.0 / CityJSON 2.0 semantic
+// surface names, the list agreed with the city-model writers):
+//   coarse faces keep the coarse mesh's label; an unlabelled coarse face is RoofSurface when its
+//   outward normal has n_z >= sin 10°, GroundSurface when n_z <= −sin 10°, WallSurface otherwise;
+//   an opening (the first '-$' box of a hole face, SculptBox::isOpening): its back (the box's far cap)
+//   is Window or Door (SculptBox::opening), its side faces (the reveals) and start cap WallSurface;
+//   every other box (protrusions, balconies, later codes): faces whose outward normal is within 10° of
+//   up are OuterFloorSurface, within 10° of down OuterCeilingSurface, the rest WallSurface.
+// Which input face an output face is a piece of is tracked through the booleans: corefinement's
+// visitor hands a split face's source to its pieces (sculpt_corefine_cgal.cpp); Nef polyhedra carry no
+// face data, so the exact path's faces are attributed geometrically (the input triangle whose plane
+// the output triangle lies in, within 1e-6 m, and that contains its centroid; on a tie the later box).
+// The coplanar merge never merges faces of different labels.
+inline constexpr const char* kWallSurface = "WallSurface";
+inline constexpr const char* kRoofSurface = "RoofSurface";
+inline constexpr const char* kGroundSurface = "GroundSurface";
+inline constexpr const char* kWindow = "Window";
+inline constexpr const char* kDoor = "Door";
+inline constexpr const char* kOuterFloorSurface = "OuterFloorSurface";
+inline constexpr const char* kOuterCeilingSurface = "OuterCeilingSurface";
+
+/// Where an output face comes from.
+struct FaceOrigin {
+    enum class Kind { Coarse, OpeningBack, Reveal, Installation };
+    Kind kind = Kind::Coarse;
+    int coarseFace = -1;  // Coarse: index into the coarse mesh's faces
+    int element = -1;     // otherwise: SculptBox::element (the PlacedElement index)
+    int box = -1;         // otherwise: index into the boxes given to sculpt
 };
 
 struct SculptResult {
-    Mesh mesh;
+    Mesh mesh;                        // faceLabels always filled (see above)
+    std::vector<FaceOrigin> origins;  // one per mesh face
     SculptStats stats;
 };
 
@@ -78,6 +112,13 @@ SculptResult sculpt(const Mesh& coarse, const std::vector<SculptBox>& boxes, con
 /// buildSculptBoxes(elements), then sculpt. Throws as buildSculptBoxes and as above.
 SculptResult sculpt(const Mesh& coarse, const std::vector<PlacedElement>& elements, const SculptOptions& options = {});
 
+/// What checkMesh tests, with val3dity's defaults for an ISO 19107 solid.
+struct MeshCheckOptions {
+    bool selfIntersections = true;    // the costly part; false: reported as 0
+    double planarityTolerance = 0.01; // metres: every vertex of a face within this of the face's plane (val3dity planarity_d2p_tol)
+    double snapTolerance = 0.001;     // metres: distinct vertices closer than this are duplicates (val3dity snap_tol)
+};
+
 struct MeshCheck {
     std::size_t vertices = 0, faces = 0, triangles = 0;  // triangles after fan triangulation
     std::size_t boundaryEdges = 0;      // edges with one face: the mesh is not closed
@@ -86,17 +127,29 @@ struct MeshCheck {
     std::size_t misorientedEdges = 0;   // edges traversed twice in the same direction
     std::size_t degenerateFaces = 0;    // faces with repeated vertices or (near) zero area
     std::size_t selfIntersections = 0;  // pairs of intersecting non-adjacent triangles (CGAL)
+    std::size_t nonPlanarFaces = 0;     // faces with a vertex farther than planarityTolerance from their plane
+    double maxPlaneDistance = 0.0;      // metres, the largest vertex-to-face-plane distance
+    std::size_t duplicateVertices = 0;  // pairs of distinct vertices closer than snapTolerance
     double volume = 0.0;                // signed, m³ (divergence theorem; > 0 for outward faces)
     bool closed() const { return boundaryEdges == 0; }
     bool manifold() const { return nonManifoldEdges == 0 && nonManifoldVertices == 0; }
     bool oriented() const { return misorientedEdges == 0; }
-    bool ok() const { return closed() && manifold() && oriented() && degenerateFaces == 0 && selfIntersections == 0 && volume > 0.0; }
-    std::string summary() const;  // one line, e.g. "closed, 2-manifold, oriented, 0 self-intersections, volume 899.5 m3"
+    bool outward() const { return volume > 0.0; }
+    bool planar() const { return nonPlanarFaces == 0; }
+    /// A closed, 2-manifold, consistently oriented, self-intersection-free surface bounding a positive
+    /// volume, without degenerate faces: what a boolean result must be (the fast path falls back otherwise).
+    bool solid() const { return closed() && manifold() && oriented() && degenerateFaces == 0 && selfIntersections == 0 && outward(); }
+    /// solid(), planar faces, no duplicate vertices: an ISO 19107 solid as val3dity checks it.
+    bool ok() const { return solid() && planar() && duplicateVertices == 0; }
+    std::string summary() const;  // one line, e.g. "8 vertices, 6 faces: closed, 2-manifold, oriented, …, volume 900 m3"
 };
 
-/// Checks a polygon mesh: closed, 2-manifold, consistently oriented, no degenerate faces, free of
-/// self-intersections (skipped, reported as 0, when `selfIntersections` is false: it is the costly
-/// part), positive volume. Polygons are ear-clipped for the intersection test. Throws nothing.
+/// Checks a polygon mesh as val3dity checks an ISO 19107 solid: closed (every edge has two faces),
+/// 2-manifold (edges and vertices), consistently oriented, outward (positive volume), no degenerate
+/// faces, free of self-intersections (polygons ear-clipped, CGAL), every face planar within
+/// planarityTolerance (distance of each vertex to the plane through the face's centroid with its
+/// Newell normal), no two distinct vertices within snapTolerance. Throws nothing.
+MeshCheck checkMesh(const Mesh& mesh, const MeshCheckOptions& options);
 MeshCheck checkMesh(const Mesh& mesh, bool selfIntersections = true);
 
 /// Signed volume (m³) of a closed polygon mesh, faces counter-clockwise from outside.
@@ -105,8 +158,11 @@ double meshVolume(const Mesh& mesh);
 /// Merges edge-connected coplanar triangles/polygons into polygon faces (own code: algo does not use
 /// io). A region whose outline is one loop becomes one polygon; a region with holes (a wall with its
 /// windows) is re-triangulated from its outline vertices only. Vertices left on straight edges
-/// between two regions (corefinement's Steiner points) are removed. Keeps the mesh closed. Throws
-/// nothing; regions it cannot handle keep their triangles.
-Mesh mergeCoplanarTriangles(const Mesh& mesh, double angleToleranceDeg = 1e-3, double distanceTolerance = 1e-7);
+/// between two regions (corefinement's Steiner points) are removed. Keeps the mesh closed. Faces
+/// with different faceLabels are never merged; the output carries the labels (when the input has
+/// one per face). `sourceFace`, when given, receives per output face one input face it was made of.
+/// Throws nothing; regions it cannot handle keep their triangles.
+Mesh mergeCoplanarTriangles(const Mesh& mesh, double angleToleranceDeg = 1e-3, double distanceTolerance = 1e-7,
+                            std::vector<std::size_t>* sourceFace = nullptr);
 
 }  // namespace fenestra::sculpt

@@ -41,6 +41,12 @@ void checkFrame(const lidar::WallFrame2D& f, int element) {
 
 }  // namespace
 
+OpeningKind openingKind(const PlacedElement& element) {
+    if (element.opening != OpeningKind::Auto) return element.opening;
+    const double bottom = element.position.y + element.cpm.holeBounds().y0;
+    return bottom <= kDoorSill ? OpeningKind::Door : OpeningKind::Window;
+}
+
 double SculptBox::volume() const { return glm::length(newellNormal(base)) * depth(); }
 
 glm::dvec3 directionVector(SculptDirection direction, const lidar::WallFrame2D& frame) {
@@ -142,6 +148,7 @@ std::vector<SculptBox> buildSculptBoxes(const PlacedElement& element, int elemen
     }
 
     std::vector<SculptBox> boxes;
+    const OpeningKind opening = openingKind(element);
     for (std::size_t fi = 0; fi < cpm.faces.size(); ++fi) {
         const CodedFace& face = cpm.faces[fi];
         const int f = static_cast<int>(fi);
@@ -175,6 +182,7 @@ std::vector<SculptBox> buildSculptBoxes(const PlacedElement& element, int elemen
             box.face = f;
             box.code = c;
             box.offset = code.offset;
+            box.opening = opening;
             std::vector<glm::dvec3> start;
             if (!prev) {
                 if (code.direction != SculptDirection::Into && code.direction != SculptDirection::OutOf)

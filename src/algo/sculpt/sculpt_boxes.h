@@ -52,13 +52,23 @@
 
 namespace fenestra::sculpt {
 
+/// What the back face of an element's openings is (the far cap of a hole face's first '-$' box,
+/// sculpt.h "Face semantics"). Auto: Door when the element's hole bounds (CodedPlanarMesh::holeBounds)
+/// start within kDoorSill of the wall's bottom edge (wall y = 0), Window otherwise.
+enum class OpeningKind { Auto, Window, Door };
+inline constexpr double kDoorSill = 0.2;  // metres
+
 /// One template placed on a wall.
 struct PlacedElement {
     CodedPlanarMesh cpm;          // the template, template metres (coded_mesh.h)
     lidar::WallFrame2D frame;     // the wall, in the coarse mesh's coordinates
     glm::dvec2 position{0.0};     // wall metres: template point q lands at wall point position + q
     double depthScale = 1.0;      // > 0, multiplies every code's depth
+    OpeningKind opening = OpeningKind::Auto;
 };
+
+/// `element.opening` resolved: Window or Door (never Auto), by the rule above.
+OpeningKind openingKind(const PlacedElement& element);
 
 /// A prism: `base` (planar, >= 3 vertices, counter-clockwise seen from the side `extrusion` points
 /// to) and base + extrusion. |extrusion| is the code's depth, its direction the code's direction.
@@ -71,6 +81,11 @@ struct SculptBox {
     int face = -1;     // face index in the element's template
     int code = -1;     // code index in that face's codes (0 = first)
     double offset = 0.0;  // the code's offset (metres); with 0 a later box starts exactly on a previous face
+    OpeningKind opening = OpeningKind::Window;  // the element's openingKind (what a hole box's back is)
+
+    /// The first code of a hole face (a '-' along '$', coded_mesh.h): its far cap is an opening's
+    /// back (Window/Door), its side quads the reveals.
+    bool isOpening() const { return code == 0 && op == SculptOp::Difference && direction == SculptDirection::Into; }
 
     double depth() const { return glm::length(extrusion); }
     double volume() const;  // |base area| × depth

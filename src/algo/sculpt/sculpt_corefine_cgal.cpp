@@ -48,12 +48,48 @@ bool toSurfaceMesh(const Mesh& m, Mesh3& sm, std::string& why, const char* what)
     return true;
 }
 
+// Face provenance through corefinement (the pattern of CGAL's corefinement_mesh_union_with_attributes
+// example): every face of the model and of an operand has a "f:source" property; a face that
+// corefinement splits hands its source to all its pieces, and a face copied from the operand into
+// the output keeps the operand face's source. The model is the output (in-place boolean), so its
+// faces that survive keep theirs without a copy. CGAL copies the visitor: the maps are handles and
+// the face being split lives outside, so every copy acts on the same state.
+template <class SM>
+struct SourceVisitor : PMP::Corefinement::Default_visitor<SM> {
+    using face_descriptor = typename SM::Face_index;
+    using Map = typename SM::template Property_map<face_descriptor, std::uint32_t>;
+    const SM* modelMesh = nullptr;
+    Map modelMap, cutterMap;
+    std::uint32_t* splitting = nullptr;
+
+    Map mapOf(const SM& tm) const { return &tm == modelMesh ? modelMap : cutterMap; }
+    void before_subface_creations(face_descriptor f, SM& tm) { *splitting = mapOf(tm)[f]; }
+    void after_subface_created(face_descriptor f, SM& tm) { mapOf(tm)[f] = *splitting; }
+    void after_face_copy(face_descriptor from, const SM& src, face_descriptor to, SM& dst) { mapOf(dst)[to] = mapOf(src)[from]; }
+};
+
+// The face property of a mesh just built from a triangle soup: polygon_soup_to_polygon_mesh adds
+// the faces in soup order and triangulate_faces leaves triangles alone, so face i is triangle i.
+template <class SM>
+typename SM::template Property_map<typename SM::Face_index, std::uint32_t> sourceMap(SM& sm, const std::vector<std::uint32_t>& source) {
+    auto map = sm.template add_property_map<typename SM::Face_index, std::uint32_t>("f:source", kNoSource).first;
+    if (source.size() == sm.number_of_faces())
+        for (auto f : sm.faces()) map[f] = source[f.idx()];
+    return map;
+}
+
 template <class Kernel>
-bool corefineWith(const Mesh& coarse, const std::vector<Operand>& operands, TriSoup& out, std::string& why, BooleanTimes& times) {
+bool corefineWith(const Mesh& coarse, const std::vector<std::uint32_t>& coarseSource, const std::vector<Operand>& operands, TriSoup& out,
+                  std::string& why, BooleanTimes& times) {
     using SM = CGAL::Surface_mesh<typename Kernel::Point_3>;
     auto t0 = std::chrono::steady_clock::now();
     SM model;
     if (!toSurfaceMesh(coarse, model, why, "the coarse mesh")) return false;
+    std::uint32_t splitting = kNoSource;
+    SourceVisitor<SM> visitor;
+    visitor.splitting = &splitting;
+    visitor.modelMesh = &model;
+    visitor.modelMap = sourceMap(model, coarseSource);
     if (!CGAL::is_closed(model)) {
         why = "the coarse mesh is not closed";
         return false;
@@ -72,11 +108,12 @@ bool corefineWith(const Mesh& coarse, const std::vector<Operand>& operands, TriS
         t0 = std::chrono::steady_clock::now();
         SM cutter;
         if (!toSurfaceMesh(op.mesh, cutter, why, "a box operand")) return false;
+        visitor.cutterMap = sourceMap(cutter, op.source);
         times.convert += msSince(t0);
         t0 = std::chrono::steady_clock::now();
         bool ok = false;
         try {
-            const auto np = CGAL::parameters::throw_on_self_intersection(true);
+            const auto np = CGAL::parameters::throw_on_self_intersection(true).visitor(visitor);
             if (op.op == SculptOp::Difference)
                 ok = PMP::corefine_and_compute_difference(model, cutter, model, np, CGAL::parameters::default_values(), CGAL::parameters::default_values());
             else
@@ -95,6 +132,7 @@ bool corefineWith(const Mesh& coarse, const std::vector<Operand>& operands, TriS
     t0 = std::chrono::steady_clock::now();
     out.points.clear();
     out.triangles.clear();
+    out.source.clear();
     std::vector<std::uint32_t> index(model.number_of_vertices() + model.number_of_removed_vertices(), 0);
     for (auto v : model.vertices()) {
         index[v.idx()] = static_cast<std::uint32_t>(out.points.size());
@@ -113,6 +151,7 @@ bool corefineWith(const Mesh& coarse, const std::vector<Operand>& operands, TriS
             return false;
         }
         out.triangles.push_back(tri);
+        out.source.push_back(visitor.modelMap[f]);
     }
     times.output += msSince(t0);
     return true;
@@ -120,10 +159,11 @@ bool corefineWith(const Mesh& coarse, const std::vector<Operand>& operands, TriS
 
 }  // namespace
 
-bool corefineAll(const Mesh& coarse, const std::vector<Operand>& operands, TriSoup& out, std::string& why, BooleanTimes& times,
-                 bool exactConstructions) {
-    if (exactConstructions) return corefineWith<CGAL::Exact_predicates_exact_constructions_kernel>(coarse, operands, out, why, times);
-    return corefineWith<K>(coarse, operands, out, why, times);
+bool corefineAll(const Mesh& coarse, const std::vector<std::uint32_t>& coarseSource, const std::vector<Operand>& operands, TriSoup& out,
+                 std::string& why, BooleanTimes& times, bool exactConstructions) {
+    if (exactConstructions)
+        return corefineWith<CGAL::Exact_predicates_exact_constructions_kernel>(coarse, coarseSource, operands, out, why, times);
+    return corefineWith<K>(coarse, coarseSource, operands, out, why, times);
 }
 
 std::size_t countSelfIntersections(const TriSoup& soup) {

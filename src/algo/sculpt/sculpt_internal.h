@@ -14,16 +14,23 @@
 
 namespace fenestra::sculpt::detail {
 
+/// Face provenance: every input triangle (coarse or box) carries a *source* id, an index into the
+/// source table sculpt.cpp builds (coarse faces first, then the faces of every box); the booleans
+/// hand each output triangle the source of the input triangle it is a piece of. kNoSource: unknown.
+inline constexpr std::uint32_t kNoSource = 0xffffffffu;
+
 struct TriSoup {
     std::vector<glm::dvec3> points;
     std::vector<std::array<std::uint32_t, 3>> triangles;
+    std::vector<std::uint32_t> source;  // per triangle; empty when the path does not track sources
 };
 
-/// One boolean operation: `mesh` (closed, outward, polygon faces; the union of pairwise disjoint
-/// prisms) is unioned with or subtracted from the model.
+/// One boolean operation: `mesh` (closed, outward, triangles; the union of pairwise disjoint
+/// prisms) is unioned with or subtracted from the model. `source[t]` is the source of triangle t.
 struct Operand {
     SculptOp op = SculptOp::Difference;
     Mesh mesh;
+    std::vector<std::uint32_t> source;
     std::size_t stage = 0;
 };
 
@@ -31,14 +38,19 @@ struct BooleanTimes {
     double convert = 0.0, boolean = 0.0, output = 0.0;  // milliseconds
 };
 
-/// The fast path. Returns false with `why` set when corefinement refuses (input not a closed,
-/// self-intersection-free 2-manifold bounding a volume, a boolean returning false or throwing).
-/// `exactConstructions`: Epeck instead of Epick (intersection points exact until the final rounding).
-bool corefineAll(const Mesh& coarse, const std::vector<Operand>& operands, TriSoup& out, std::string& why, BooleanTimes& times,
-                 bool exactConstructions);
+/// The fast path. `coarse` is a triangle mesh, `coarseSource[t]` the source of its triangle t.
+/// Returns false with `why` set when corefinement refuses (input not a closed, self-intersection-free
+/// 2-manifold bounding a volume, a boolean returning false or throwing). `out.source` is filled
+/// through corefinement's visitor (a face split keeps its face's source, a face copied from an
+/// operand keeps the operand face's). `exactConstructions`: Epeck instead of Epick (intersection
+/// points exact until the final rounding).
+bool corefineAll(const Mesh& coarse, const std::vector<std::uint32_t>& coarseSource, const std::vector<Operand>& operands, TriSoup& out,
+                 std::string& why, BooleanTimes& times, bool exactConstructions);
 
 /// The exact path (Nef_polyhedron_3 over Epeck). The coarse mesh may consist of several closed,
-/// possibly overlapping components. Throws InvalidArgumentError when it cannot be used.
+/// possibly overlapping components. Nef polyhedra carry no face data: `out.source` stays empty and
+/// sculpt.cpp attributes the output faces geometrically (attributeSources). Throws
+/// InvalidArgumentError when it cannot be used.
 TriSoup nefAll(const Mesh& coarse, const std::vector<Operand>& operands, BooleanTimes& times);
 
 /// Pairs of intersecting non-adjacent triangles of `triangles` (CGAL's self_intersections).

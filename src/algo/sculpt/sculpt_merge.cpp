@@ -33,8 +33,13 @@ struct Region {
 
 }  // namespace
 
-Mesh mergeCoplanarTriangles(const Mesh& mesh, double angleToleranceDeg, double distanceTolerance) {
+Mesh mergeCoplanarTriangles(const Mesh& mesh, double angleToleranceDeg, double distanceTolerance, std::vector<std::size_t>* sourceFace) {
     const std::size_t nf = mesh.faces.size();
+    const bool labelled = mesh.faceLabels.size() == nf;
+    if (sourceFace) {
+        sourceFace->resize(nf);
+        for (std::size_t f = 0; f < nf; ++f) (*sourceFace)[f] = f;
+    }
     for (const auto& f : mesh.faces) {
         if (f.size() < 3) return mesh;
         for (auto i : f)
@@ -83,6 +88,7 @@ Mesh mergeCoplanarTriangles(const Mesh& mesh, double angleToleranceDeg, double d
                 const std::size_t g = it->second;
                 const double dot = glm::dot(normal[g], r.normal);
                 if (regionOf[g] >= 0 || dot < cosTol) continue;
+                if (labelled && mesh.faceLabels[g] != mesh.faceLabels[seed]) continue;
                 bool planar = true;
                 for (auto v : mesh.faces[g]) planar = planar && std::abs(glm::dot(r.normal, mesh.vertices[v]) - d) <= distanceTolerance;
                 if (!planar) continue;
@@ -142,6 +148,7 @@ Mesh mergeCoplanarTriangles(const Mesh& mesh, double angleToleranceDeg, double d
     }
 
     std::vector<std::vector<std::uint32_t>> out;
+    std::vector<std::size_t> outFrom;  // per output face, an input face of its region
     std::vector<char> keep;
     for (int pass = 0; pass < 4; ++pass) {
         // A vertex goes when no unclean region uses it and it sits on a straight stretch of every
@@ -171,10 +178,14 @@ Mesh mergeCoplanarTriangles(const Mesh& mesh, double angleToleranceDeg, double d
         for (std::size_t v = 0; v < keep.size(); ++v)
             if (onLoop[v] && bent[v]) keep[v] = 1;
         out.clear();
+        outFrom.clear();
         bool retry = false;
         for (auto& r : regions) {
             if (!r.clean) {
-                for (auto f : r.faces) out.push_back(mesh.faces[f]);
+                for (auto f : r.faces) {
+                    out.push_back(mesh.faces[f]);
+                    outFrom.push_back(f);
+                }
                 continue;
             }
             std::vector<std::vector<std::uint32_t>> rings;
@@ -188,6 +199,7 @@ Mesh mergeCoplanarTriangles(const Mesh& mesh, double angleToleranceDeg, double d
             for (const auto& ring : rings) ok = ok && ring.size() >= 3;
             if (ok && rings.size() == 1) {
                 out.push_back(rings[0]);
+                outFrom.push_back(r.faces[0]);
                 continue;
             }
             std::vector<std::vector<glm::dvec2>> rings2;
@@ -223,7 +235,10 @@ Mesh mergeCoplanarTriangles(const Mesh& mesh, double angleToleranceDeg, double d
                     got += ar;
                 }
                 if (positive && std::abs(got - want) <= 1e-9 * std::max(1.0, scale)) {
-                    for (const auto& t : tris) out.push_back({ids[t[0]], ids[t[1]], ids[t[2]]});
+                    for (const auto& t : tris) {
+                        out.push_back({ids[t[0]], ids[t[1]], ids[t[2]]});
+                        outFrom.push_back(r.faces[0]);
+                    }
                     continue;
                 }
             }
@@ -245,6 +260,11 @@ Mesh mergeCoplanarTriangles(const Mesh& mesh, double angleToleranceDeg, double d
             v = remap[v];
         }
     result.faces = std::move(out);
+    if (labelled) {
+        result.faceLabels.reserve(outFrom.size());
+        for (auto f : outFrom) result.faceLabels.push_back(mesh.faceLabels[f]);
+    }
+    if (sourceFace) *sourceFace = std::move(outFrom);
     return result;
 }
 
