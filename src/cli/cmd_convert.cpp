@@ -21,12 +21,12 @@ struct ConvertOptions {
 int runConvert(const ConvertOptions& o) {
     const FileKind kind = detectFileKind(o.in);
     const std::string outExt = lowerExtension(o.out);
-    const bool outPoints = outExt == "ply" || outExt == "xyz" || outExt == "txt";
+    const bool outPoints = outExt == "ply" || outExt == "xyz" || outExt == "txt" || outExt == "laz";
     const bool outMesh = outExt == "ply" || outExt == "obj" || outExt == "off";
     if (kind == FileKind::PointCloud) {
         if (!outPoints)
             throw InvalidArgumentError(o.out + ": cannot write a point cloud as '." + outExt +
-                                       "' (point-cloud outputs: .ply .xyz .txt; point clouds are not converted to meshes)");
+                                       "' (point-cloud outputs: .ply .xyz .txt .laz; point clouds are not converted to meshes)");
         if (o.mergeCoplanar) throw InvalidArgumentError(o.in + ": --merge-coplanar applies to meshes only");
         PointCloudFileInfo info;
         const PointCloud c = readPointCloud(o.in, &info);
@@ -50,7 +50,7 @@ int runConvert(const ConvertOptions& o) {
 RunFunction setupConvert(CLI::App& sub) {
     auto o = std::make_shared<ConvertOptions>();
     sub.add_option("in", o->in, "Input point cloud or mesh")->required();
-    sub.add_option("out", o->out, "Output file (.ply .xyz .txt for clouds; .obj .off .ply for meshes)")->required();
+    sub.add_option("out", o->out, "Output file (.ply .xyz .txt .laz for clouds; .obj .off .ply for meshes)")->required();
     sub.add_flag("--merge-coplanar", o->mergeCoplanar, "Merge edge-connected coplanar mesh faces into polygons");
     sub.add_option("--angle", o->angle, "Coplanarity angle tolerance in degrees (with --merge-coplanar)")->capture_default_str();
     sub.add_option("--distance", o->distance, "Coplanarity distance tolerance in metres (with --merge-coplanar)")->capture_default_str();

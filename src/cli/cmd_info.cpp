@@ -3,6 +3,7 @@
 
 #include "cli/cli_command.h"
 #include "io/file_format.h"
+#include "io/laz/laz_point_cloud.h"
 #include "io/mesh_io.h"
 #include "io/point_cloud_io.h"
 #include "model/error.h"
@@ -37,7 +38,29 @@ int runInfo(const InfoOptions& o) {
     const FileKind kind = detectFileKind(o.file);
     nlohmann::json j;
     j["file"] = o.file;
-    if (kind == FileKind::PointCloud) {
+    if (kind == FileKind::PointCloud && laz::isLazFile(o.file)) {
+        // Streamed chunk by chunk (memory: one chunk, whatever the file size); a damaged file
+        // reports how many points decoded instead of failing.
+        const laz::LazSummary s = laz::summarizeLaz(o.file);
+        const glm::dvec3 lo(s.min[0], s.min[1], s.min[2]), hi(s.max[0], s.max[1], s.max[2]);
+        std::cout << "file:         " << o.file << "\n"
+                  << "kind:         point cloud\n"
+                  << "format:       " << s.format << "\n"
+                  << "points:       " << s.readPoints << "\n";
+        if (!s.damage.empty())
+            std::cout << "damaged:      " << s.readPoints << " of " << s.headerPoints << " points readable: " << s.damage << "\n";
+        if (s.any) std::cout << "bbox min:     " << vec3Text(lo) << "\nbbox max:     " << vec3Text(hi) << "\n";
+        std::cout << "properties:  ";
+        for (const auto& p : s.properties) std::cout << " " << p;
+        std::cout << "\n";
+        j["kind"] = "point_cloud";
+        j["format"] = s.format;
+        j["points"] = s.readPoints;
+        j["header_points"] = s.headerPoints;
+        j["damage"] = s.damage;
+        j["bbox"] = bboxJson(s.any, lo, hi);
+        j["properties"] = s.properties;
+    } else if (kind == FileKind::PointCloud) {
         PointCloudFileInfo info;
         const PointCloud c = readPointCloud(o.file, &info);
         glm::dvec3 lo(INFINITY), hi(-INFINITY);
@@ -99,7 +122,7 @@ int runInfo(const InfoOptions& o) {
         j["notes"] = info.notes;
     } else {
         throw UnsupportedError(o.file, "unknown file type '" + lowerExtension(o.file) +
-                                           "' (point clouds: .ply .xyz .txt .pts .csv .las .pcd; meshes: .obj .off .ply .gml .xml .json)");
+                                           "' (point clouds: .ply .xyz .txt .pts .csv .las .laz .pcd; meshes: .obj .off .ply .gml .xml .json)");
     }
     if (o.json) std::cout << j.dump() << std::endl;
     return 0;

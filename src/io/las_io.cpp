@@ -1,9 +1,10 @@
-// LAS 1.0–1.4 (ASPRS), uncompressed, point data formats 0–10. The point records are fixed-size, so
+// LAS 1.0–1.4 (ASPRS), point data formats 0–10, uncompressed or LAZ (decoded by src/io/laz). The point records are fixed-size, so
 // the reader maps the file and decodes them in one loop; the layout (which fields exist at which
 // offset) is resolved once from the point format and the extra-bytes VLR.
 
 #include "io/formats.h"
 #include "io/io_detail.h"
+#include "io/laz/laz_reader.h"
 
 #include <array>
 
@@ -99,7 +100,9 @@ PointCloud readLasPoints(const std::string& path, PointCloudFileInfo& info) {
     const std::size_t recordLength = loadRaw<std::uint16_t>(d + 105);
     std::uint64_t count = loadRaw<std::uint32_t>(d + 107);
     if (major != 1 || minor > 4) throw UnsupportedError(path, "LAS version " + std::to_string(major) + "." + std::to_string(minor) + " is not supported (1.0–1.4 are)");
-    if (formatByte & 0xC0) throw UnsupportedError(path, "compressed LAS (LAZ) is not supported; decompress with laszip");
+    // LAZ (bit 7 set, LASzip's mark; bit 6 by some old writers): header and VLRs are plain LAS, the
+    // point records come from the LAZ decoder (src/io/laz), chunk-parallel.
+    const bool compressed = (formatByte & 0xC0) != 0;
     const int format = formatByte & 0x3F;
     if (format > 10) throw UnsupportedError(path, "LAS point data format " + std::to_string(format) + " is not supported (0–10 are)");
     if (headerSize < 227 || headerSize > size) throw ParseError(path, "byte 94", "bad LAS header size " + std::to_string(headerSize));
@@ -146,7 +149,16 @@ PointCloud readLasPoints(const std::string& path, PointCloudFileInfo& info) {
     }
     if (pointOffset < headerSize || pointOffset > size)
         throw ParseError(path, "byte 96", "offset to point data " + std::to_string(pointOffset) + " lies outside the file");
-    const std::size_t available = size - pointOffset;
+    std::vector<std::uint8_t> decoded;
+    if (compressed) {
+        const laz::LazReader lazFile(path);
+        // A damaged LAZ is refused whole (a read never returns part of a file); `info` reports
+        // how much of it is readable.
+        if (!lazFile.damage().empty()) throw ParseError(path, "", "damaged LAZ: " + lazFile.damage());
+        decoded = lazFile.decodeAll();
+        count = lazFile.readablePoints();
+    }
+    const std::size_t available = compressed ? decoded.size() : size - pointOffset;
     if (available / recordLength < count) {
         const std::size_t k = available / recordLength;
         throw ParseError(path, byteWhere(size),
@@ -154,7 +166,7 @@ PointCloud readLasPoints(const std::string& path, PointCloudFileInfo& info) {
                              std::to_string(k) + " of " + std::to_string(count));
     }
     const std::size_t n = static_cast<std::size_t>(count);
-    const char* pts = d + pointOffset;
+    const char* pts = compressed ? reinterpret_cast<const char*>(decoded.data()) : d + pointOffset;
 
     // Layout of the fixed fields.
     const bool legacy = format <= 5;
@@ -273,7 +285,7 @@ PointCloud readLasPoints(const std::string& path, PointCloudFileInfo& info) {
                 cloud.normals[i][static_cast<int>(k) == normalDim[0] ? 0 : (static_cast<int>(k) == normalDim[1] ? 1 : 2)] = static_cast<float>(v);
         }
     }
-    info.format = "LAS " + std::to_string(major) + "." + std::to_string(minor) + " format " + std::to_string(format);
+    info.format = std::string(compressed ? "LAZ " : "LAS ") + std::to_string(major) + "." + std::to_string(minor) + " format " + std::to_string(format);
     info.properties = std::move(props);
     return cloud;
 }

@@ -114,8 +114,8 @@ TEST_F(CliInfo, ErrorsMapToExitCodesWithOneLine) {
     EXPECT_EQ(r.exitCode, 3) << r.out;
     EXPECT_NE(r.out.find("fenestra-cli: " + (m_dir / "missing.ply").string() + ": cannot open"), std::string::npos) << r.out;
     r = runCli("info " + write("a.laz", "LASF"));
-    EXPECT_EQ(r.exitCode, 5) << r.out;
-    EXPECT_NE(r.out.find("compressed LAS (LAZ) is not supported; decompress with laszip"), std::string::npos) << r.out;
+    EXPECT_EQ(r.exitCode, 4) << r.out;
+    EXPECT_NE(r.out.find("a.laz: byte 4: file ends inside the LAS header (4 of 227 bytes)"), std::string::npos) << r.out;
     r = runCli("info " + write("bad.xyz", "1 2 3\n4 5\n"));
     EXPECT_EQ(r.exitCode, 4) << r.out;
     EXPECT_NE(r.out.find("bad.xyz: line 2: expected 3 values, found 2"), std::string::npos) << r.out;

@@ -1,5 +1,5 @@
 // LAS: files written by the test helper (scale/offset, every colour format, extra bytes with
-// normals), truncation, LAZ refusal.
+// normals), truncation, a compressed bit without a LASzip VLR.
 
 #include "io/point_cloud_io.h"
 #include "las_test_writer.h"
@@ -121,16 +121,16 @@ TEST(Las, TruncatedFilesNameTheByteAndThePoint) {
     EXPECT_NE(messageOf<ParseError>([&] { readPointCloud(dir.file("x.las")); }).find("no LASF signature"), std::string::npos);
 }
 
-TEST(Las, LazIsRefusedWithAHint) {
+TEST(Las, CompressedBitWithoutLaszipVlrIsRefused) {
     TempDir dir;
     const LasSpec spec = sampleSpec(2, 1, 5);
+    // An uncompressed LAS named .laz is read as what it is.
     writeBytes(dir.file("a.laz"), makeLas(spec));
-    EXPECT_NE(messageOf<UnsupportedError>([&] { readPointCloud(dir.file("a.laz")); })
-                  .find("a.laz: compressed LAS (LAZ) is not supported; decompress with laszip"),
-              std::string::npos);
+    EXPECT_EQ(readPointCloud(dir.file("a.laz")).size(), 5u);
     LasSpec compressed = spec;
-    compressed.compressedBit = true;  // a LAZ file renamed to .las
+    compressed.compressedBit = true;  // claims LAZ but has no LASzip VLR: nothing says how to decode it
     writeBytes(dir.file("renamed.las"), makeLas(compressed));
-    EXPECT_NE(messageOf<UnsupportedError>([&] { readPointCloud(dir.file("renamed.las")); }).find("compressed LAS (LAZ)"),
+    EXPECT_NE(messageOf<UnsupportedError>([&] { readPointCloud(dir.file("renamed.las")); })
+                  .find("renamed.las: no LASzip VLR (user id 'laszip encoded', record 22204): not a LAZ file"),
               std::string::npos);
 }

@@ -150,7 +150,7 @@ void LazReader::readChunkTable() {
         return;
     }
     if (dataStart + 8 > m_fileSize) {
-        m_damage = m_path + ": file ends at byte " + std::to_string(m_fileSize) + ", before the chunk table pointer at byte " +
+        m_damage = "file ends at byte " + std::to_string(m_fileSize) + ", before the chunk table pointer at byte " +
                    std::to_string(dataStart) + " (0 of " + std::to_string(total) + " points readable)";
         return;
     }
@@ -205,7 +205,7 @@ void LazReader::readChunkTable() {
                     if (!chunks.empty()) chunks.back().pointCount = total - chunks.back().firstPoint;
                 }
                 m_chunks = std::move(chunks);
-                m_damage = m_path + ": " + problem + " (" + std::to_string(readablePoints()) + " of " + std::to_string(total) + " points readable)";
+                m_damage = problem + " (" + std::to_string(readablePoints()) + " of " + std::to_string(total) + " points readable)";
                 return;
             } else {
                 for (const ChunkInfo& c : chunks)
@@ -261,7 +261,7 @@ void LazReader::walkChunks(uint64_t chunksStart, uint64_t dataEnd, const std::st
             first += n;
         }
     }
-    m_damage = m_path + ": " + why + "; " + (stop.empty() ? "all chunks were found by walking them" : stop) + " (" + std::to_string(readablePoints()) +
+    m_damage = why + "; " + (stop.empty() ? "all chunks were found by walking them" : stop) + " (" + std::to_string(readablePoints()) +
                " of " + std::to_string(total) + " points readable)";
     if (stop.empty() && readablePoints() == total) m_damage.clear();  // only the table was bad, every point is there
 }

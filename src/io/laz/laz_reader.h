@@ -51,8 +51,8 @@ public:
 
     /// Points in complete, addressable chunks (== header().pointCount for an intact file).
     uint64_t readablePoints() const;
-    /// Empty for an intact file; otherwise what is missing, e.g. "x.laz: chunk 3 at byte 123456:
-    /// file ends inside the chunk (2 of 5 chunks readable, 100000 of 250000 points)".
+    /// Empty for an intact file; otherwise what is missing (without the path), e.g. "chunk table
+    /// offset 0 (stored at byte 227) lies outside the file ...; ... (100000 of 250000 points readable)".
     const std::string& damage() const { return m_damage; }
 
     /// Reads `size` bytes at `offset` (throws ParseError when the file is shorter).
