@@ -10,6 +10,7 @@ foreach(src ${BENCH_SOURCES})
     FENESTRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FENESTRA_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
   fenestra_target_warnings(${name})
+  fenestra_uses_io_modules(${name})
 endforeach()
 # The scan viewer benchmarks need the render layer (Embree, GL).
 foreach(name bench_picking bench_points)

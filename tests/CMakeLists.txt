@@ -18,6 +18,7 @@ function(fenestra_test_suite name folder)
     FENESTRA_SHARED_DATA="${FENESTRA_SHARED_DATA}"
     FENESTRA_CLI="$<TARGET_FILE:fenestra-cli>")
   fenestra_target_warnings(${name})
+  fenestra_uses_io_modules(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
@@ -40,6 +41,7 @@ function(fenestra_gl_test_suite name folder)
     FENESTRA_SHARED_DATA="${FENESTRA_SHARED_DATA}"
     FENESTRA_STUDIO="$<TARGET_FILE:fenestra>")
   fenestra_target_warnings(${name})
+  fenestra_uses_io_modules(${name})
   add_test(NAME ${name} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/run_under_xvfb.sh $<TARGET_FILE:${name}>)
   set_tests_properties(${name} PROPERTIES TIMEOUT 240)
 endfunction()

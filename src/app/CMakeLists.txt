@@ -18,5 +18,6 @@ fenestra_target_warnings(fenestra_studio)
 add_executable(fenestra main.cpp)
 target_link_libraries(fenestra PRIVATE fenestra_studio CLI11::CLI11)
 fenestra_target_warnings(fenestra)
+fenestra_uses_io_modules(fenestra)
 # The scan viewer (scan_view.cpp, scan_actions.cpp) reads point clouds and meshes.
 target_link_libraries(fenestra_studio PUBLIC fenestra_io)

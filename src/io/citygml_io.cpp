@@ -2,6 +2,7 @@
 // tesselator header needs GLU, and libcitygml.so carries its own GLU/xerces dependencies at run
 // time (see src/io/CMakeLists.txt), so nothing GL leaks into Fenestra's build.
 
+#include "io/citygml_io.h"
 #include "io/formats.h"
 #include "io/io_detail.h"
 
@@ -226,3 +227,15 @@ Mesh readCityGmlMesh(const std::string& path, MeshFileInfo& info) {
 }
 
 }  // namespace fenestra::io_detail
+
+// The module's single export (citygml_io.h): the table the host's cityGmlModule() hands out.
+extern "C" __attribute__((visibility("default"))) const fenestra::CityGmlModule* fenestra_citygml_module() {
+    static const fenestra::CityGmlModule table = [] {
+        fenestra::CityGmlModule t;
+        t.abi = fenestra::kCityGmlModuleAbi;
+        t.size = sizeof(fenestra::CityGmlModule);
+        t.readMesh = &fenestra::io_detail::readCityGmlMesh;
+        return t;
+    }();
+    return &table;
+}

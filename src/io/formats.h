@@ -26,6 +26,8 @@ bool plyHasFaces(const std::string& path);
 Mesh readPlyMesh(const std::string& path, MeshFileInfo& info);
 Mesh readObjMesh(const std::string& path, MeshFileInfo& info);
 Mesh readOffMesh(const std::string& path, MeshFileInfo& info);
+/// Defined in citygml_io.cpp, which is built into the CityGML module only: host code reaches it
+/// through cityGmlModule(path).readMesh (citygml_io.h).
 Mesh readCityGmlMesh(const std::string& path, MeshFileInfo& info);
 Mesh readCityJsonMesh(const std::string& path, MeshFileInfo& info);
 

@@ -1,5 +1,6 @@
 #include "io/mesh_io.h"
 
+#include "io/citygml_io.h"
 #include "io/file_format.h"
 #include "io/formats.h"
 #include "io/io_detail.h"
@@ -23,7 +24,7 @@ Mesh readMesh(const std::string& path, MeshFileInfo* info) {
     else if (ext == "ply")
         mesh = io_detail::readPlyMesh(path, fresh);
     else if (ext == "gml" || ext == "xml")
-        mesh = io_detail::readCityGmlMesh(path, fresh);
+        mesh = cityGmlModule(path).readMesh(path, fresh);  // libcitygml is loaded only now
     else if (ext == "json" || ext == "city.json")
         mesh = io_detail::readCityJsonMesh(path, fresh);
     else
