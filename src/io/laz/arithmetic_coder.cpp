@@ -4,6 +4,7 @@
 
 #include "io/laz/arithmetic_coder.h"
 
+#include <cstring>
 #include <stdexcept>
 
 namespace fenestra::laz {
@@ -33,17 +34,61 @@ void BitModel::update() {
 
 SymbolModel::SymbolModel(uint32_t symbols) : m_symbols(symbols) {
     if (symbols < 2 || symbols > 2048) throw std::invalid_argument("laz::SymbolModel: 2..2048 symbols");
-    distribution.assign(symbols, 0);
-    symbolCount.assign(symbols, 0);
     if (symbols > 16) {
         // Lookup table of 2^bits entries, bits chosen so that ~4 symbols share an entry.
         uint32_t tableBits = 3;
         while (symbols > (1u << (tableBits + 2))) ++tableBits;
         tableSize = 1u << tableBits;
         tableShift = kDmLengthShift - tableBits;
-        decoderTable.assign(tableSize + 2, 0);
     }
+    allocate();
     reset();
+}
+
+void SymbolModel::allocate() {
+    const std::size_t words = 2 * std::size_t(m_symbols) + (tableSize ? tableSize + 2 : 0);
+    m_storage.reset(new uint32_t[words]());
+    distribution = m_storage.get();
+    symbolCount = distribution + m_symbols;
+    decoderTable = tableSize ? symbolCount + m_symbols : nullptr;
+}
+
+SymbolModel::SymbolModel(const SymbolModel& o)
+    : totalCount(o.totalCount), updateCycle(o.updateCycle), symbolsUntilUpdate(o.symbolsUntilUpdate), lastSymbol(o.lastSymbol),
+      tableSize(o.tableSize), tableShift(o.tableShift), m_symbols(o.m_symbols) {
+    allocate();
+    std::memcpy(m_storage.get(), o.m_storage.get(), sizeof(uint32_t) * (2 * std::size_t(m_symbols) + (tableSize ? tableSize + 2 : 0)));
+}
+
+SymbolModel& SymbolModel::operator=(const SymbolModel& o) {
+    if (this != &o) {
+        SymbolModel copy(o);
+        *this = std::move(copy);
+    }
+    return *this;
+}
+
+SymbolModel::SymbolModel(SymbolModel&& o) noexcept
+    : distribution(o.distribution), symbolCount(o.symbolCount), decoderTable(o.decoderTable), totalCount(o.totalCount),
+      updateCycle(o.updateCycle), symbolsUntilUpdate(o.symbolsUntilUpdate), lastSymbol(o.lastSymbol), tableSize(o.tableSize),
+      tableShift(o.tableShift), m_symbols(o.m_symbols), m_storage(std::move(o.m_storage)) {
+    o.distribution = o.symbolCount = o.decoderTable = nullptr;
+}
+
+SymbolModel& SymbolModel::operator=(SymbolModel&& o) noexcept {
+    distribution = o.distribution;
+    symbolCount = o.symbolCount;
+    decoderTable = o.decoderTable;
+    totalCount = o.totalCount;
+    updateCycle = o.updateCycle;
+    symbolsUntilUpdate = o.symbolsUntilUpdate;
+    lastSymbol = o.lastSymbol;
+    tableSize = o.tableSize;
+    tableShift = o.tableShift;
+    m_symbols = o.m_symbols;
+    m_storage = std::move(o.m_storage);
+    o.distribution = o.symbolCount = o.decoderTable = nullptr;
+    return *this;
 }
 
 void SymbolModel::reset() {

@@ -19,6 +19,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <memory>
 #include <vector>
 
 namespace fenestra::laz {
@@ -50,23 +51,29 @@ public:
 class SymbolModel {
 public:
     explicit SymbolModel(uint32_t symbols = 2);
-    SymbolModel(const SymbolModel&) = default;
-    SymbolModel& operator=(const SymbolModel&) = default;
-    SymbolModel(SymbolModel&&) noexcept = default;
-    SymbolModel& operator=(SymbolModel&&) noexcept = default;
+    SymbolModel(const SymbolModel& other);
+    SymbolModel& operator=(const SymbolModel& other);
+    SymbolModel(SymbolModel&& other) noexcept;
+    SymbolModel& operator=(SymbolModel&& other) noexcept;
+    ~SymbolModel() = default;
 
     /// Back to uniform counts (LASzip's init(0)); called at the start of every chunk.
     void reset();
     uint32_t symbols() const { return m_symbols; }
 
-    // State used by the coder.
-    std::vector<uint32_t> distribution, symbolCount, decoderTable;
+    // State used by the coder. The three arrays live in one allocation (distribution, counts,
+    // lookup table) so a decode touches few cache lines; decoderTable is null for <= 16 symbols.
+    uint32_t* distribution = nullptr;
+    uint32_t* symbolCount = nullptr;
+    uint32_t* decoderTable = nullptr;
     uint32_t totalCount = 0, updateCycle = 0, symbolsUntilUpdate = 0, lastSymbol = 0;
     uint32_t tableSize = 0, tableShift = 0;
     void update();
 
 private:
+    void allocate();
     uint32_t m_symbols;
+    std::unique_ptr<uint32_t[]> m_storage;
 };
 
 /// Decoder over a byte span. init() reads the first 4 bytes (LASzip's init(instream)).
@@ -285,8 +292,8 @@ private:
 
 inline uint32_t ArithmeticDecoder::decodeSymbol(SymbolModel& m) {
     uint32_t sym, x, y = m_length;
-    const uint32_t* dist = m.distribution.data();
-    if (!m.decoderTable.empty()) {
+    const uint32_t* dist = m.distribution;
+    if (m.decoderTable) {
         // Table lookup narrows the search to a few symbols, bisection finishes it.
         m_length >>= kDmLengthShift;
         uint32_t dv = m_value / m_length;
@@ -294,12 +301,13 @@ inline uint32_t ArithmeticDecoder::decodeSymbol(SymbolModel& m) {
         if (t > m.tableSize) t = m.tableSize;  // only corrupt input gets here (value >= length)
         sym = m.decoderTable[t];
         uint32_t n = m.decoderTable[t + 1] + 1;
+        // Written with selects rather than branches: the comparison is data-dependent and a
+        // mispredicted branch costs more than the few instructions of both sides.
         while (n > sym + 1) {
-            uint32_t k = (sym + n) >> 1;
-            if (dist[k] > dv)
-                n = k;
-            else
-                sym = k;
+            const uint32_t k = (sym + n) >> 1;
+            const bool above = dist[k] > dv;
+            n = above ? k : n;
+            sym = above ? sym : k;
         }
         x = dist[sym] * m_length;
         if (sym != m.lastSymbol) y = dist[sym + 1] * m_length;
@@ -310,14 +318,12 @@ inline uint32_t ArithmeticDecoder::decodeSymbol(SymbolModel& m) {
         uint32_t n = m.symbols();
         uint32_t k = n >> 1;
         do {
-            uint32_t z = m_length * dist[k];
-            if (z > m_value) {
-                n = k;
-                y = z;
-            } else {
-                sym = k;
-                x = z;
-            }
+            const uint32_t z = m_length * dist[k];
+            const bool above = z > m_value;
+            n = above ? k : n;
+            y = above ? z : y;
+            sym = above ? sym : k;
+            x = above ? x : z;
         } while ((k = (sym + n) >> 1) != sym);
     }
     m_value -= x;
