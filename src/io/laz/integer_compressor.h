@@ -119,6 +119,7 @@ inline void IntegerCompressor::writeCorrector(ArithmeticEncoder& enc, int32_t c,
         enc.encodeBit(m_corrector0, uint32_t(c));  // c is 0 or 1
         return;
     }
+    if (k >= 32) return;  // c == INT32_MIN: the k symbol says it all (see readCorrector)
     // Position of c inside its band as a k-bit number: negatives map to the lower half.
     const uint32_t mask = k < 32 ? (1u << k) - 1 : 0u;  // LASzip's (1<<32)-1 is 0 on x86
     uint32_t v = c < 0 ? uint32_t(c) + mask : uint32_t(c) - 1;
@@ -137,6 +138,9 @@ inline int32_t IntegerCompressor::readCorrector(ArithmeticDecoder& dec, SymbolMo
     const uint32_t k = dec.decodeSymbol(kModel);
     m_k = k;
     if (k == 0) return int32_t(dec.decodeBit(m_corrector0));
+    // k == 32 (only c == INT32_MIN of a 32-bit compressor) is the k symbol alone in LASzip 3.x,
+    // laz-perf and laz-rs ("if (k < 32) ... else c = corr_min"): nothing follows it.
+    if (k >= 32) return m_corrMin;
     uint32_t v;
     if (k <= m_bitsHigh) {
         v = dec.decodeSymbol(m_correctors[k - 1]);
