@@ -5,7 +5,9 @@
 
 #include "io/laz/laz_items_v3.h"
 #include "io/laz/laz_reader.h"
+#include "io/laz/laz_writer.h"
 
+#include "common/oracles.h"
 #include "common/sha256.h"
 #include "common/temp_dir.h"
 
@@ -310,6 +312,36 @@ TEST(LazLayered, SyntheticMultiChannelScansRoundTripThroughOurCodec) {
             }
             EXPECT_LT(bytes, n * rl * 7 / 10);  // it does compress
         }
+    }
+}
+
+TEST(LazLayered, OurPdrf6To8FilesDecodeIdenticallyInLazPerf) {
+    // An independent decoder (laz-perf, npm, WebAssembly) must read what our compressor-3 encoder
+    // wrote: multi-channel synthetic scans, 4000-point chunks plus a short last one.
+    FENESTRA_ORACLE_OR_SKIP(lazperf, "laz-perf");
+    (void)lazperf;
+    test::TempDir dir;
+    const std::string script = std::string(FENESTRA_SOURCE_DIR) + "/tests/oracles/laz_decode.js";
+    for (const int pdrf : {6, 7, 8}) {
+        const std::size_t extra = pdrf == 7 ? 2 : 0;
+        const std::size_t rl = (pdrf == 6 ? 30 : (pdrf == 7 ? 36 : 38)) + extra;
+        const std::size_t n = 10123;
+        const std::vector<uint8_t> records = syntheticScan(pdrf, extra, n, uint32_t(pdrf + 70));
+        LasHeader h;
+        h.versionMinor = 4;
+        h.pdrf = pdrf;
+        h.recordLength = uint16_t(rl);
+        h.scale[0] = h.scale[1] = h.scale[2] = 0.001;
+        const std::string path = dir.file("pdrf" + std::to_string(pdrf) + ".laz");
+        LazWriteOptions opt;
+        opt.chunkSize = 4000;
+        writeLaz(path, h, records.data(), n, {}, opt);
+        EXPECT_EQ(LazReader(path).laszip().compressor, uint16_t(Compressor::LayeredChunked));
+        const auto res = test::runOracle("node " + script + " " + path);
+        ASSERT_EQ(res.exitCode, 0) << res.output;
+        EXPECT_NE(res.output.find("\"points\":" + std::to_string(n)), std::string::npos) << res.output;
+        EXPECT_NE(res.output.find("\"sha256\":\"" + test::sha256Hex(records.data(), records.size()) + "\""), std::string::npos)
+            << "format " << pdrf << ": " << res.output;
     }
 }
 
