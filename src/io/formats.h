@@ -7,6 +7,8 @@
 
 #include <glm/glm.hpp>
 
+#include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -15,6 +17,12 @@ namespace fenestra::io_detail {
 PointCloud readPlyPoints(const std::string& path, PointCloudFileInfo& info);
 PointCloud readAsciiPoints(const std::string& path, PointCloudFileInfo& info);
 PointCloud readLasPoints(const std::string& path, PointCloudFileInfo& info);
+/// readLasPoints' conversion on its own: `d[0, size)` is the file from its first byte at least
+/// through the VLRs (header, extra-bytes VLR); `records` holds `recordCount` already decoded point
+/// records (e.g. a COPC query's), or is null to take the header's count from the offset to point
+/// data (decoding LAZ first). Throws as readLasPoints.
+PointCloud lasRecordsToCloud(const std::string& path, const char* d, std::size_t size, const std::uint8_t* records,
+                             std::uint64_t recordCount, PointCloudFileInfo& info);
 PointCloud readPcdPoints(const std::string& path, PointCloudFileInfo& info);
 
 void writePlyPoints(const std::string& path, const PointCloud& cloud);

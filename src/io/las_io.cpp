@@ -87,8 +87,11 @@ void parseExtraBytes(const std::string& path, const char* d, std::size_t len, st
 
 PointCloud readLasPoints(const std::string& path, PointCloudFileInfo& info) {
     const MappedFile file(path);
-    const char* d = file.data();
-    const std::size_t size = file.size();
+    return lasRecordsToCloud(path, file.data(), file.size(), nullptr, 0, info);
+}
+
+PointCloud lasRecordsToCloud(const std::string& path, const char* d, std::size_t size, const std::uint8_t* records,
+                             std::uint64_t recordCount, PointCloudFileInfo& info) {
     if (size < 4 || std::memcmp(d, "LASF", 4) != 0) throw ParseError(path, "byte 0", "not a LAS file (no LASF signature)");
     if (size < 227) throw ParseError(path, byteWhere(size), "file ends inside the LAS header (" + std::to_string(size) + " of 227 bytes)");
     const int major = static_cast<std::uint8_t>(d[24]);
@@ -150,15 +153,18 @@ PointCloud readLasPoints(const std::string& path, PointCloudFileInfo& info) {
     if (pointOffset < headerSize || pointOffset > size)
         throw ParseError(path, "byte 96", "offset to point data " + std::to_string(pointOffset) + " lies outside the file");
     std::vector<std::uint8_t> decoded;
-    if (compressed) {
+    if (records) {
+        count = recordCount;  // decoded by the caller (e.g. the points of a COPC query)
+    } else if (compressed) {
         const laz::LazReader lazFile(path);
         // A damaged LAZ is refused whole (a read never returns part of a file); `info` reports
         // how much of it is readable.
         if (!lazFile.damage().empty()) throw ParseError(path, "", "damaged LAZ: " + lazFile.damage());
         decoded = lazFile.decodeAll();
         count = lazFile.readablePoints();
+        records = decoded.data();
     }
-    const std::size_t available = compressed ? decoded.size() : size - pointOffset;
+    const std::size_t available = records ? static_cast<std::size_t>(count) * recordLength : size - pointOffset;
     if (available / recordLength < count) {
         const std::size_t k = available / recordLength;
         throw ParseError(path, byteWhere(size),
@@ -166,7 +172,7 @@ PointCloud readLasPoints(const std::string& path, PointCloudFileInfo& info) {
                              std::to_string(k) + " of " + std::to_string(count));
     }
     const std::size_t n = static_cast<std::size_t>(count);
-    const char* pts = compressed ? reinterpret_cast<const char*>(decoded.data()) : d + pointOffset;
+    const char* pts = records ? reinterpret_cast<const char*>(records) : d + pointOffset;
 
     // Layout of the fixed fields.
     const bool legacy = format <= 5;
