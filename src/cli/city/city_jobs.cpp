@@ -1,0 +1,501 @@
+#include "cli/city/city_jobs.h"
+
+#include "algo/city/footprint.h"
+#include "algo/lidar/enhance_pipeline.h"
+#include "io/city_model_io.h"
+#include "io/file_format.h"
+#include "io/mesh_io.h"
+#include "io/offc_io.h"
+#include "io/point_cloud_io.h"
+#include "model/atomic_file.h"
+#include "model/error.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <set>
+#include <thread>
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+extern char** environ;
+
+namespace fenestra::city {
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+std::string absolute(const std::string& p) {
+    std::error_code ec;
+    const fs::path a = fs::absolute(p, ec);
+    return ec ? p : a.lexically_normal().string();
+}
+
+std::string hostName() {
+    char buf[256] = {};
+    return ::gethostname(buf, sizeof buf - 1) == 0 ? std::string(buf) : std::string("?");
+}
+
+std::string selfExe() {
+    std::error_code ec;
+    const fs::path p = fs::read_symlink("/proc/self/exe", ec);
+    if (ec) throw IoError("/proc/self/exe", "cannot find this program's path: " + ec.message());
+    return p.string();
+}
+
+// Every point-cloud file of the given files and folders (folders: their direct entries, sorted).
+std::vector<std::string> scanFiles(const std::vector<std::string>& inputs) {
+    std::vector<std::string> out;
+    for (const std::string& in : inputs) {
+        std::error_code ec;
+        if (fs::is_directory(in, ec)) {
+            std::vector<std::string> here;
+            for (const auto& e : fs::directory_iterator(in, ec))
+                if (e.is_regular_file()) {
+                    const std::string ext = lowerExtension(e.path().string());
+                    if (ext == "las" || ext == "laz" || ext == "ply" || ext == "xyz" || ext == "txt" || ext == "pts" || ext == "pcd" || ext == "csv")
+                        here.push_back(absolute(e.path().string()));
+                }
+            if (ec) throw IoError(in, "cannot list the folder: " + ec.message());
+            std::sort(here.begin(), here.end());
+            if (here.empty()) throw InvalidArgumentError(in + ": the folder holds no point-cloud file (LAS, LAZ, PLY, XYZ, PCD)");
+            out.insert(out.end(), here.begin(), here.end());
+        } else {
+            if (!fs::exists(in, ec)) throw IoError(in, "no such file or folder");
+            out.push_back(absolute(in));
+        }
+    }
+    return out;
+}
+
+// The horizontal EPSG code of a CRS, so a compound model CRS (3D BAG's 7415 = Amersfoort / RD New
+// + NAP height) compares equal to its scans' horizontal 28992.
+int horizontalEpsg(int code) {
+    static const std::map<int, int> compound = {{7415, 28992}, {5555, 25832}, {5556, 25833}, {7409, 4258}, {9286, 4258}, {6697, 4258}};
+    const auto it = compound.find(code);
+    return it == compound.end() ? code : it->second;
+}
+
+// The EPSG code a LAS/LAZ file declares (GeoTIFF ProjectedCSTypeGeoKey 3072 in the GeoKeyDirectory
+// VLR 34735, else the last EPSG AUTHORITY of an OGC WKT VLR 2112), 0 when none. Reads the header and
+// VLRs only.
+int lasEpsg(const std::string& path) {
+    FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) return 0;
+    auto u16 = [](const unsigned char* p) { return static_cast<unsigned>(p[0] | (p[1] << 8)); };
+    auto u32 = [](const unsigned char* p) { return static_cast<unsigned long>(p[0] | (p[1] << 8) | (p[2] << 16)) | (static_cast<unsigned long>(p[3]) << 24); };
+    unsigned char h[227];
+    int code = 0;
+    if (std::fread(h, 1, sizeof h, f) == sizeof h && std::string(reinterpret_cast<char*>(h), 4) == "LASF") {
+        const unsigned headerSize = u16(h + 94);
+        const unsigned long nVlr = u32(h + 100);
+        long pos = static_cast<long>(headerSize);
+        for (unsigned long i = 0; i < nVlr && i < 10000; ++i) {
+            unsigned char v[54];
+            if (std::fseek(f, pos, SEEK_SET) != 0 || std::fread(v, 1, sizeof v, f) != sizeof v) break;
+            const std::string user(reinterpret_cast<char*>(v + 2), strnlen(reinterpret_cast<char*>(v + 2), 16));
+            const unsigned record = u16(v + 18), length = u16(v + 20);
+            std::string payload(length, '\0');
+            if (std::fread(payload.data(), 1, length, f) != length) break;
+            if (user == "LASF_Projection" && record == 34735 && length >= 8) {
+                const auto* k = reinterpret_cast<const unsigned char*>(payload.data());
+                const unsigned nKeys = u16(k + 6);
+                for (unsigned j = 0; j < nKeys && 8 + 8 * (j + 1) <= length; ++j) {
+                    const unsigned char* e = k + 8 + 8 * j;
+                    if ((u16(e) == 3072 || (u16(e) == 2048 && code == 0)) && u16(e + 2) == 0) code = static_cast<int>(u16(e + 6));
+                }
+            } else if (user == "LASF_Projection" && record == 2112) {
+                const std::size_t at = payload.rfind("AUTHORITY[\"EPSG\",\"");
+                if (at != std::string::npos) code = std::atoi(payload.c_str() + at + 18);
+            }
+            pos += 54 + static_cast<long>(length);
+        }
+    }
+    std::fclose(f);
+    return code;
+}
+
+struct BuildingPoints {
+    PointCloud cloud;
+    bool originSet = false;
+};
+
+}  // namespace
+
+// ---- plan -----------------------------------------------------------------------------------------
+
+Manifest planCity(const PlanOptions& o) {
+    const auto t0 = Clock::now();
+    if (o.templates.empty()) throw InvalidArgumentError("--templates: give at least one .offc file");
+    for (const std::string& t : o.templates) (void)readCodedMesh(t);  // fail now, not in every job
+    const CityModel model = readCityModel(o.model);
+    const std::vector<std::string> ids = model.selectBuildings(o.buildings);
+    if (ids.empty()) throw InvalidArgumentError(o.model + ": the model has no building");
+
+    Manifest m;
+    m.model = absolute(o.model);
+    m.modelCrs = model.crs;
+    m.buffer = o.buffer;
+    m.scans = scanFiles(o.scans);
+    m.params = {{"walls", o.walls}, {"h", o.h}, {"w", o.w}, {"min_points", o.minPoints}, {"templates", nlohmann::json::array()}};
+    for (const std::string& t : o.templates) m.params["templates"].push_back(absolute(t));
+
+    // CRS: refuse a scan that names another horizontal CRS than the model, naming both.
+    const int modelEpsg = horizontalEpsg(crsEpsgCode(model.crs));
+    const int assumed = horizontalEpsg(crsEpsgCode(o.assumeCrs));
+    if (!o.assumeCrs.empty() && assumed == 0) throw InvalidArgumentError("--assume-crs " + o.assumeCrs + ": not an EPSG code (e.g. EPSG:28992)");
+    for (const std::string& s : m.scans) {
+        const std::string ext = lowerExtension(s);
+        if (ext != "las" && ext != "laz") continue;
+        const int scanEpsg = horizontalEpsg(lasEpsg(s));
+        if (assumed != 0 || scanEpsg == 0 || modelEpsg == 0) continue;
+        if (scanEpsg != modelEpsg)
+            throw InvalidArgumentError(s + ": the scan is in EPSG:" + std::to_string(scanEpsg) + " but the model " + o.model + " is in " + model.crs +
+                                       " (EPSG:" + std::to_string(modelEpsg) + " horizontally); reproject one, or pass --assume-crs to treat them as one");
+    }
+
+    std::vector<BuildingFootprint> footprints;
+    std::vector<Mesh> coarse;
+    for (const std::string& id : ids) {
+        coarse.push_back(cityObjectMesh(model, id));
+        footprints.push_back(footprintOf(id, coarse.back()));
+    }
+    const FootprintIndex index(footprints, o.buffer);
+
+    // Stream the tiles one by one: memory holds one tile plus the points assigned so far.
+    std::vector<BuildingPoints> assigned(ids.size());
+    nlohmann::json tiles = nlohmann::json::array();
+    std::size_t total = 0, used = 0;
+    std::vector<std::uint32_t> hits;
+    for (const std::string& s : m.scans) {
+        const auto tt = Clock::now();
+        const PointCloud tile = readPointCloud(s);
+        std::size_t tileUsed = 0;
+        for (std::size_t i = 0; i < tile.size(); ++i) {
+            const glm::dvec3 w = tile.world(i);
+            hits.clear();
+            index.buildingsAt(w, hits);
+            if (!hits.empty()) ++tileUsed;
+            for (const std::uint32_t b : hits) {
+                BuildingPoints& bp = assigned[b];
+                if (!bp.originSet) {
+                    bp.cloud.origin = glm::floor(glm::dvec3(footprints[b].boxMin, footprints[b].zMin));
+                    bp.originSet = true;
+                }
+                bp.cloud.positions.emplace_back(glm::vec3(w - bp.cloud.origin));
+            }
+        }
+        total += tile.size();
+        used += tileUsed;
+        nlohmann::json tj = {{"file", s}, {"points", tile.size()}, {"assigned", tileUsed}, {"seconds", secondsSince(tt)}};
+        if (tileUsed == 0) tj["note"] = "no point within " + std::to_string(o.buffer) + " m of any selected building: the tile does not overlap the model";
+        tiles.push_back(std::move(tj));
+    }
+
+    // Jobs: one per building, or consecutive small buildings packed up to groupPoints points.
+    std::error_code ec;
+    fs::create_directories(fs::path(o.jobDir) / "jobs", ec);
+    if (ec) throw IoError(o.jobDir, "cannot create the job directory: " + ec.message());
+    JobSpec current;
+    std::size_t currentPoints = 0;
+    auto flush = [&] {
+        if (current.buildings.empty()) return;
+        current.index = static_cast<int>(m.jobs.size());
+        m.jobs.push_back(current);
+        current = {};
+        currentPoints = 0;
+    };
+    std::vector<std::pair<std::size_t, std::size_t>> placement;  // (job, slot) per building with a job
+    for (std::size_t b = 0; b < ids.size(); ++b) {
+        const std::size_t n = assigned[b].cloud.size();
+        if (n < o.minPoints) {
+            m.skipped.push_back({{"id", ids[b]},
+                                 {"points", n},
+                                 {"reason", n == 0 ? "no scan point within " + std::to_string(o.buffer) + " m of its footprint"
+                                                   : std::to_string(n) + " scan points within the buffer, fewer than --min-points " + std::to_string(o.minPoints)}});
+            continue;
+        }
+        if (o.groupPoints == 0 || currentPoints + n > o.groupPoints) flush();
+        current.buildings.push_back({ids[b], "", "", n});
+        currentPoints += n;
+        placement.emplace_back(b, 0);
+        if (o.groupPoints == 0) flush();
+    }
+    flush();
+    // Write the inputs per job (B = the building's position in its job).
+    std::size_t next = 0;
+    for (JobSpec& job : m.jobs)
+        for (std::size_t k = 0; k < job.buildings.size(); ++k, ++next) {
+            const std::size_t b = placement[next].first;
+            JobBuilding& jb = job.buildings[k];
+            fs::create_directories(fs::path(o.jobDir) / job.folder(), ec);
+            jb.coarse = job.folder() + "/" + std::to_string(k) + ".coarse.obj";
+            jb.points = job.folder() + "/" + std::to_string(k) + ".points.ply";
+            writeMesh(jobPath(o.jobDir, jb.coarse), coarse[b]);
+            writePointCloud(jobPath(o.jobDir, jb.points), assigned[b].cloud);
+        }
+    m.planReport = {{"buildings_selected", ids.size()}, {"jobs", m.jobs.size()}, {"skipped", m.skipped.size()},
+                    {"points_read", total}, {"points_assigned", used}, {"tiles", tiles}, {"seconds", secondsSince(t0)}};
+    writeManifest(o.jobDir, m);
+    return m;
+}
+
+// ---- one job --------------------------------------------------------------------------------------
+
+int runJob(const std::string& jobDir, int index) {
+    const Manifest m = readManifest(jobDir);
+    if (index < 0 || index >= static_cast<int>(m.jobs.size()))
+        throw InvalidArgumentError("--index " + std::to_string(index) + ": the job directory has jobs 0–" + std::to_string(m.jobs.size() - 1));
+    const JobSpec& job = m.jobs[static_cast<std::size_t>(index)];
+    const auto t0 = Clock::now();
+    writeJobJson(jobDir, job.folder() + "/running.json",
+                 {{"pid", static_cast<long>(::getpid())}, {"host", hostName()}, {"started", static_cast<long long>(std::time(nullptr))}});
+    std::error_code ec;
+    try {
+        std::vector<CodedPlanarMesh> templates;
+        for (const auto& t : m.params.at("templates")) templates.push_back(readCodedMesh(t.get<std::string>()));
+        lidar::EnhanceParams p;
+        p.split.mapping.walls = m.params.value("walls", 1);
+        p.split.split.h = m.params.value("h", 2.0);
+        p.split.split.w = m.params.value("w", 0.3);
+        nlohmann::json buildings = nlohmann::json::array();
+        for (std::size_t k = 0; k < job.buildings.size(); ++k) {
+            const JobBuilding& b = job.buildings[k];
+            const auto tb = Clock::now();
+            nlohmann::json r = {{"id", b.id}, {"points", b.pointCount}};
+            const PointCloud cloud = readPointCloud(jobPath(jobDir, b.points));
+            const Mesh coarse = mergeCoplanarFaces(readMesh(jobPath(jobDir, b.coarse)));
+            try {
+                const lidar::EnhanceResult e = lidar::runEnhance(cloud, coarse, templates, p);
+                std::size_t placed = 0;
+                for (const auto& w : e.placements) placed += w.size();
+                r["walls"] = e.split.walls.size();
+                r["placements"] = placed;
+                r["mesh"] = e.check.summary();
+                if (placed == 0) {
+                    r["state"] = "passed";
+                    r["reason"] = "no opening found on the mapped wall(s): nothing to sculpt";
+                } else if (!e.check.ok()) {
+                    r["state"] = "passed";
+                    r["reason"] = "the sculpted solid fails the mesh checks (" + e.check.summary() + ")";
+                } else {
+                    const std::string lod3 = job.folder() + "/" + std::to_string(k) + ".lod3.obj";
+                    writeMesh(jobPath(jobDir, lod3), e.sculpted.mesh);
+                    r["state"] = "enhanced";
+                    r["lod3"] = lod3;
+                }
+            } catch (const InvalidArgumentError& err) {
+                // What the points do not support (no wall plane, no wall on the model …) is a
+                // result, not a failure: the building passes through with the reason.
+                r["state"] = "passed";
+                r["reason"] = err.what();
+            }
+            r["seconds"] = secondsSince(tb);
+            buildings.push_back(std::move(r));
+        }
+        writeJobJson(jobDir, job.folder() + "/result.json",
+                     {{"index", index}, {"buildings", buildings}, {"seconds", secondsSince(t0)}, {"host", hostName()}});
+        fs::remove(jobPath(jobDir, job.folder() + "/failed.json"), ec);
+        fs::remove(jobPath(jobDir, job.folder() + "/running.json"), ec);
+        return 0;
+    } catch (const std::exception& e) {
+        writeJobJson(jobDir, job.folder() + "/failed.json", {{"index", index}, {"message", e.what()}, {"seconds", secondsSince(t0)}, {"host", hostName()}});
+        fs::remove(jobPath(jobDir, job.folder() + "/running.json"), ec);
+        std::cerr << "fenestra-cli: job " << index << ": " << e.what() << "\n";
+        return 1;
+    }
+}
+
+// ---- local pool -----------------------------------------------------------------------------------
+
+namespace {
+
+pid_t spawnJob(const std::string& exe, const std::string& jobDir, const JobSpec& job) {
+    const std::string log = jobPath(jobDir, job.folder() + "/log.txt");
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&fa, 1, 2);
+    const std::string idx = std::to_string(job.index);
+    std::vector<std::string> args = {exe, "city", "job", jobDir, "--index", idx};
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    pid_t pid = 0;
+    const int rc = posix_spawn(&pid, exe.c_str(), &fa, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&fa);
+    if (rc != 0) throw IoError(exe, "cannot start a job process: " + std::string(std::strerror(rc)));
+    return pid;
+}
+
+std::string clock(double s) {
+    const long t = std::lround(std::max(0.0, s));
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%ld:%02ld", t / 60, t % 60);
+    return buf;
+}
+
+}  // namespace
+
+StatusCounts runLocal(const std::string& jobDir, const RunOptions& o) {
+    const Manifest m = readManifest(jobDir);
+    const std::string exe = selfExe();
+    std::vector<const JobSpec*> todo;
+    int alreadyDone = 0;
+    for (const JobSpec& job : m.jobs) {
+        const JobStatus s = jobStatus(jobDir, job);
+        if (s.state == JobState::Done) ++alreadyDone;
+        else if (s.state == JobState::Pending || (s.state == JobState::Failed && o.retryFailed)) todo.push_back(&job);
+    }
+    const bool tty = ::isatty(2);
+    const int parallel = std::max(1, o.parallel);
+    const auto t0 = Clock::now();
+    std::map<pid_t, const JobSpec*> running;
+    std::size_t next = 0;
+    int finished = 0, failed = 0;
+    auto report = [&](bool final) {
+        if (!o.progress) return;
+        const int n = static_cast<int>(todo.size());
+        const double elapsed = secondsSince(t0);
+        const int width = 30;
+        const int filled = n == 0 ? width : width * (finished + failed) / n;
+        std::string bar(static_cast<std::size_t>(filled), '#');
+        bar.resize(width, '.');
+        std::string eta = "--:--";
+        if (finished + failed > 0) eta = clock(elapsed / (finished + failed) * (n - finished - failed));
+        std::fprintf(stderr, "%s[%s] %d/%d jobs · %d failed · %zu running · %s elapsed · ETA %s%s", tty ? "\r" : "", bar.c_str(), finished + failed, n,
+                     failed, running.size(), clock(elapsed).c_str(), final ? "0:00" : eta.c_str(), (tty && !final) ? "" : "\n");
+        std::fflush(stderr);
+    };
+    if (o.progress && alreadyDone > 0) std::fprintf(stderr, "city run: %d job(s) already done, skipped\n", alreadyDone);
+    report(false);
+    while (next < todo.size() || !running.empty()) {
+        while (next < todo.size() && static_cast<int>(running.size()) < parallel) {
+            const JobSpec* job = todo[next++];
+            running[spawnJob(exe, jobDir, *job)] = job;
+        }
+        int status = 0;
+        const pid_t pid = ::waitpid(-1, &status, 0);
+        if (pid < 0) break;
+        const auto it = running.find(pid);
+        if (it == running.end()) continue;
+        const JobSpec* job = it->second;
+        running.erase(it);
+        // The job records its own failure; a job killed by a signal could not, so record it here.
+        if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
+            ++failed;
+            if (jobStatus(jobDir, *job).state != JobState::Failed) {
+                const std::string why = WIFSIGNALED(status) ? "killed by signal " + std::to_string(WTERMSIG(status))
+                                                            : "exited with code " + std::to_string(WEXITSTATUS(status));
+                writeJobJson(jobDir, job->folder() + "/failed.json", {{"index", job->index}, {"message", why + " (log: " + job->folder() + "/log.txt)"}});
+                std::error_code ec;
+                fs::remove(jobPath(jobDir, job->folder() + "/running.json"), ec);
+            }
+        } else {
+            ++finished;
+        }
+        report(false);
+    }
+    report(true);
+    return countStatus(jobDir, m);
+}
+
+// ---- Slurm ----------------------------------------------------------------------------------------
+
+std::string submitSlurm(const std::string& jobDir, const SlurmOptions& o) {
+    const Manifest m = readManifest(jobDir);
+    const std::string dir = absolute(jobDir);
+    std::vector<int> todo;
+    for (const JobSpec& job : m.jobs)
+        if (jobStatus(jobDir, job).state != JobState::Done && jobStatus(jobDir, job).state != JobState::Running) todo.push_back(job.index);
+    if (todo.empty()) return "";
+    // --array takes ranges: "0-4,7,9-11".
+    std::string array;
+    for (std::size_t i = 0; i < todo.size();) {
+        std::size_t j = i;
+        while (j + 1 < todo.size() && todo[j + 1] == todo[j] + 1) ++j;
+        if (!array.empty()) array += ",";
+        array += std::to_string(todo[i]) + (j > i ? "-" + std::to_string(todo[j]) : "");
+        i = j + 1;
+    }
+    std::error_code ec;
+    fs::create_directories(fs::path(dir) / "slurm", ec);
+    const std::string script = dir + "/slurm/array.sh";
+    std::string s = "#!/bin/bash\n# Written by fenestra-cli city submit: one array task per job of " + dir + "\n";
+    s += "#SBATCH --job-name=fenestra-city\n#SBATCH --output=" + dir + "/slurm/task-%a.log\n#SBATCH --cpus-per-task=1\n";
+    if (!o.partition.empty()) s += "#SBATCH --partition=" + o.partition + "\n";
+    if (!o.time.empty()) s += "#SBATCH --time=" + o.time + "\n";
+    s += "exec '" + selfExe() + "' city job '" + dir + "' --index \"$SLURM_ARRAY_TASK_ID\"\n";
+    writeFileAtomically(script, s);
+    fs::permissions(script, fs::perms::owner_all | fs::perms::group_read | fs::perms::others_read, ec);
+
+    std::string cmd = "sbatch --parsable --array=" + array + (o.wait ? " --wait" : "") + " '" + script + "' 2>&1";
+    FILE* p = ::popen(cmd.c_str(), "r");
+    if (!p) throw IoError("sbatch", "cannot run sbatch");
+    std::string out;
+    char buf[512];
+    while (std::fgets(buf, sizeof buf, p)) out += buf;
+    const int status = ::pclose(p);
+    std::string id = out.substr(0, out.find_first_of(";\n"));
+    const bool idOk = !id.empty() && std::all_of(id.begin(), id.end(), [](char c) { return c >= '0' && c <= '9'; });
+    // With --wait sbatch exits non-zero when a task failed: the tasks' own files say which.
+    if (!idOk || (!o.wait && !(WIFEXITED(status) && WEXITSTATUS(status) == 0))) {
+        while (!out.empty() && out.back() == '\n') out.pop_back();
+        throw IoError("sbatch", out.empty() ? "submission failed (is Slurm installed and SLURM_CONF set?)" : out);
+    }
+    writeJobJson(dir, "slurm/submitted.json", {{"job_id", id}, {"array", array}, {"tasks", todo.size()}, {"submitted", static_cast<long long>(std::time(nullptr))}});
+    return id;
+}
+
+// ---- merge ----------------------------------------------------------------------------------------
+
+nlohmann::json mergeCity(const std::string& jobDir, const std::string& out) {
+    const Manifest m = readManifest(jobDir);
+    CityModel model = readCityModel(m.model);
+    std::map<std::string, nlohmann::json> state;  // per building id
+    for (const auto& s : m.skipped) state[s.at("id").get<std::string>()] = {{"state", "passed"}, {"reason", s.at("reason")}};
+    for (const JobSpec& job : m.jobs) {
+        const JobStatus st = jobStatus(jobDir, job);
+        for (std::size_t k = 0; k < job.buildings.size(); ++k) {
+            const std::string& id = job.buildings[k].id;
+            if (st.state == JobState::Failed) state[id] = {{"state", "failed"}, {"reason", st.message}};
+            else if (st.state != JobState::Done) state[id] = {{"state", toString(st.state)}, {"reason", "job " + std::to_string(job.index) + " has not finished"}};
+        }
+        if (st.state != JobState::Done) continue;
+        for (const auto& r : st.result.at("buildings")) {
+            const std::string id = r.at("id").get<std::string>();
+            if (r.value("state", std::string()) == "enhanced") {
+                setLod3Solid(model, id, readMesh(jobPath(jobDir, r.at("lod3").get<std::string>())));
+                state[id] = {{"state", "enhanced"}, {"placements", r.value("placements", 0)}};
+            } else {
+                state[id] = {{"state", "passed"}, {"reason", r.value("reason", std::string())}};
+            }
+        }
+    }
+    nlohmann::json rows = nlohmann::json::array();
+    std::map<std::string, int> counts;
+    for (const std::string& id : model.buildingIds()) {
+        nlohmann::json row = state.count(id) ? state[id] : nlohmann::json{{"state", "passed"}, {"reason", "not selected in the plan"}};
+        row["id"] = id;
+        ++counts[row["state"].get<std::string>()];
+        rows.push_back(std::move(row));
+    }
+    writeCityModel(model, out);
+    nlohmann::json report = {{"out", out}, {"buildings", rows}, {"counts", counts}};
+    writeJobJson(jobDir, "merge-report.json", report);
+    return report;
+}
+
+}  // namespace fenestra::city

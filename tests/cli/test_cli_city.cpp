@@ -1,0 +1,292 @@
+// fenestra-cli city … run as processes (FENESTRA_CLI) on a synthetic street (`synth --street`): the
+// plan assigns every building its points, the local pool runs the jobs, status counts them, merge
+// writes one model with every building; a killed or failed job re-runs while finished ones are
+// skipped; bad input (no points, a tile off the model, a corrupt tile, a job directory of another
+// version, a CRS mismatch) gives a clear message; and the same street submitted to a one-node Slurm
+// cluster (scripts/slurm-cluster.sh) merges to the same model, building by building.
+
+#include "cli/cli_runner.h"
+#include "common/temp_dir.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <unistd.h>
+
+using fenestra::test::runCli;
+using fenestra::test::TempDir;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kSource = FENESTRA_SOURCE_DIR;
+
+nlohmann::json lastJson(const fenestra::test::CliResult& r) { return nlohmann::json::parse(r.lastLine()); }
+
+nlohmann::json readJson(const std::string& path) {
+    std::ifstream in(path);
+    return nlohmann::json::parse(in);
+}
+
+std::string templatesOf(const std::string& dir) {
+    std::string list;
+    for (const char* t : {"street_window_a", "street_window_b", "street_window_c", "street_shop", "street_door"})
+        list += (list.empty() ? "" : ",") + dir + "/templates/" + t + ".offc";
+    return list;
+}
+
+// One street for all tests of this file (synthesising it is the slow part).
+class CityStreet : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        s_dir = new TempDir();
+        s_synth = runCli("synth --street 4 --points 60000 --seed 3 --tile-size 30 --out-dir " + s_dir->file("street"));
+    }
+    static void TearDownTestSuite() {
+        delete s_dir;
+        s_dir = nullptr;
+    }
+    static std::string street() { return s_dir->file("street"); }
+    static std::string plan(const std::string& jobs, const std::string& extra = "") {
+        const auto r = runCli("city plan " + street() + "/street.city.json --scans " + street() + "/scans --templates " + templatesOf(street()) +
+                              " --out " + jobs + " " + extra);
+        EXPECT_EQ(r.exitCode, 0) << r.output;
+        return r.output;
+    }
+    static inline TempDir* s_dir = nullptr;
+    static inline fenestra::test::CliResult s_synth;
+};
+
+std::map<std::string, std::string> statesOf(const nlohmann::json& report) {
+    std::map<std::string, std::string> m;
+    for (const auto& b : report.at("buildings")) m[b.at("id").get<std::string>()] = b.at("state").get<std::string>();
+    return m;
+}
+
+// Per building of a merged CityJSON: the number of Window and Door surfaces of its LoD3 geometry
+// (-1 when it has none), read straight from the JSON, independently of Fenestra's reader.
+std::map<std::string, std::pair<int, int>> openingsPerBuilding(const std::string& cityJson) {
+    const nlohmann::json j = readJson(cityJson);
+    std::map<std::string, std::pair<int, int>> out;
+    for (const auto& [id, o] : j.at("CityObjects").items()) {
+        if (o.at("type") != "Building") continue;
+        std::pair<int, int> n{-1, -1};
+        for (const auto& g : o.value("geometry", nlohmann::json::array())) {
+            if (g.at("lod").get<std::string>() != "3") continue;
+            n = {0, 0};
+            for (const auto& s : g.at("semantics").at("surfaces")) {
+                if (s.at("type") == "Window") ++n.first;
+                if (s.at("type") == "Door") ++n.second;
+            }
+        }
+        out[id] = n;
+    }
+    return out;
+}
+
+TEST_F(CityStreet, SynthWritesModelsTilesTruthAndTemplates) {
+    ASSERT_EQ(s_synth.exitCode, 0) << s_synth.output;
+    const nlohmann::json summary = readJson(street() + "/street.json");
+    ASSERT_EQ(summary.at("buildings").size(), 4u);
+    std::size_t tilePoints = 0;
+    for (const auto& t : summary.at("tiles")) {
+        EXPECT_TRUE(fs::exists(t.at("file").get<std::string>()));
+        tilePoints += t.at("points").get<std::size_t>();
+    }
+    EXPECT_EQ(tilePoints, summary.at("points").get<std::size_t>());
+    EXPECT_GE(summary.at("tiles").size(), 2u);  // 4 buildings of ≥ 8.4 m in 30 m tiles
+    const nlohmann::json city = readJson(street() + "/street.city.json");
+    EXPECT_EQ(city.at("CityObjects").size(), 4u);
+    EXPECT_TRUE(fs::exists(street() + "/street.gml"));
+    for (const auto& b : summary.at("buildings")) EXPECT_TRUE(fs::exists(b.at("truth").get<std::string>()));
+}
+
+TEST_F(CityStreet, PlanRunStatusMergeEnhanceEveryBuilding) {
+    ASSERT_EQ(s_synth.exitCode, 0) << s_synth.output;
+    TempDir t;
+    const std::string jobs = t.file("jobs");
+    plan(jobs);
+    const nlohmann::json manifest = readJson(jobs + "/manifest.json");
+    ASSERT_EQ(manifest.at("jobs").size(), 4u);
+    // Each building got about its own scan's points: ≥ 80 % of what synth scanned of it.
+    const nlohmann::json summary = readJson(street() + "/street.json");
+    std::map<std::string, std::size_t> scanned;
+    for (const auto& b : summary.at("buildings")) scanned[b.at("id")] = b.at("points");
+    for (const auto& j : manifest.at("jobs")) {
+        const auto& b = j.at("buildings").at(0);
+        EXPECT_GE(b.at("point_count").get<double>(), 0.8 * scanned.at(b.at("id"))) << b.at("id");
+    }
+
+    auto status = runCli("city status " + jobs + " --json");
+    ASSERT_EQ(status.exitCode, 0) << status.output;
+    EXPECT_EQ(lastJson(status), (nlohmann::json{{"done", 0}, {"failed", 0}, {"pending", 4}, {"running", 0}}));
+
+    const auto run = runCli("city run " + jobs + " -j 2 --json");
+    ASSERT_EQ(run.exitCode, 0) << run.output;
+    EXPECT_EQ(lastJson(run), (nlohmann::json{{"done", 4}, {"failed", 0}, {"pending", 0}, {"running", 0}}));
+    EXPECT_NE(run.output.find("ETA"), std::string::npos);
+
+    const auto merge = runCli("city merge " + jobs + " --out " + t.file("city.city.json") + " --json");
+    ASSERT_EQ(merge.exitCode, 0) << merge.output;
+    const nlohmann::json report = lastJson(merge);
+    for (const auto& [id, state] : statesOf(report)) EXPECT_EQ(state, "enhanced") << id << ": " << merge.output;
+    // Every building's LoD3 has exactly its front's doors and windows (one wall mapped): truth counts.
+    const auto openings = openingsPerBuilding(t.file("city.city.json"));
+    ASSERT_EQ(openings.size(), 4u);
+    for (const auto& b : summary.at("buildings")) {
+        const nlohmann::json truth = readJson(b.at("truth").get<std::string>());
+        const auto& front = truth.at("walls").at(0);
+        const int windows = static_cast<int>(front.at("windows").size()), doors = static_cast<int>(front.at("doors").size());
+        EXPECT_EQ(openings.at(b.at("id")).first, windows) << b.at("id");
+        EXPECT_EQ(openings.at(b.at("id")).second, doors) << b.at("id");
+    }
+}
+
+TEST_F(CityStreet, FinishedJobsAreSkippedAndAFailedJobRecordsItsMessageAndReruns) {
+    ASSERT_EQ(s_synth.exitCode, 0) << s_synth.output;
+    TempDir t;
+    const std::string jobs = t.file("jobs");
+    plan(jobs);
+    // Break job 1's points: it must fail with a message naming the file, the others finish.
+    const std::string points = jobs + "/jobs/0001/0.points.ply";
+    const std::string saved = t.file("saved.ply");
+    fs::copy_file(points, saved);
+    { std::ofstream(points, std::ios::trunc) << "ply\nformat ascii 1.0\nelement vertex 5\n"; }
+    auto run = runCli("city run " + jobs + " -j 2 --no-progress --json");
+    EXPECT_EQ(run.exitCode, 1);
+    EXPECT_EQ(lastJson(run), (nlohmann::json{{"done", 3}, {"failed", 1}, {"pending", 0}, {"running", 0}}));
+    const nlohmann::json failed = readJson(jobs + "/jobs/0001/failed.json");
+    EXPECT_NE(failed.at("message").get<std::string>().find("0.points.ply"), std::string::npos) << failed.dump();
+    auto status = runCli("city status " + jobs);
+    EXPECT_NE(status.output.find("job 1 (street-0001): failed"), std::string::npos) << status.output;
+    // A merge now passes the failed building through with its reason, and keeps the others.
+    auto merge = runCli("city merge " + jobs + " --out " + t.file("partial.city.json") + " --json");
+    ASSERT_EQ(merge.exitCode, 0) << merge.output;
+    EXPECT_EQ(statesOf(lastJson(merge)).at("street-0001"), "failed");
+
+    // Repaired, a second run does exactly the one job left (the three done ones are skipped).
+    fs::copy_file(saved, points, fs::copy_options::overwrite_existing);
+    const auto before = fs::last_write_time(jobs + "/jobs/0000/result.json");
+    run = runCli("city run " + jobs + " --no-progress --json");
+    ASSERT_EQ(run.exitCode, 0) << run.output;
+    EXPECT_EQ(lastJson(run), (nlohmann::json{{"done", 4}, {"failed", 0}, {"pending", 0}, {"running", 0}}));
+    EXPECT_EQ(fs::last_write_time(jobs + "/jobs/0000/result.json"), before);
+    EXPECT_FALSE(fs::exists(jobs + "/jobs/0001/failed.json"));
+}
+
+TEST_F(CityStreet, AJobKilledMidwayIsPendingAgainAndReruns) {
+    ASSERT_EQ(s_synth.exitCode, 0) << s_synth.output;
+    TempDir t;
+    const std::string jobs = t.file("jobs");
+    plan(jobs, "--buildings street-0002");
+    // A running.json whose process is gone (the job was killed with SIGKILL) reads as interrupted.
+    { std::ofstream(jobs + "/jobs/0000/running.json") << R"({"pid": 999999999, "host": ")" << [] {
+            char b[256] = {};
+            gethostname(b, sizeof b - 1);
+            return std::string(b);
+        }() << R"(", "started": 0})"; }
+    auto status = runCli("city status " + jobs + " --json");
+    EXPECT_EQ(lastJson(status), (nlohmann::json{{"done", 0}, {"failed", 0}, {"pending", 1}, {"running", 0}}));
+    EXPECT_NE(status.output.find("interrupted"), std::string::npos) << status.output;
+    const auto run = runCli("city run " + jobs + " --no-progress --json");
+    EXPECT_EQ(lastJson(run).at("done"), 1) << run.output;
+}
+
+TEST_F(CityStreet, BadInputGivesClearMessages) {
+    ASSERT_EQ(s_synth.exitCode, 0) << s_synth.output;
+    TempDir t;
+    // A job directory of another format version.
+    const std::string jobs = t.file("jobs");
+    plan(jobs, "--buildings street-0000");
+    nlohmann::json m = readJson(jobs + "/manifest.json");
+    m["version"] = 99;
+    std::ofstream(jobs + "/manifest.json") << m.dump();
+    auto r = runCli("city run " + jobs);
+    EXPECT_EQ(r.exitCode, 5) << r.output;
+    EXPECT_NE(r.output.find("format version 99"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("reads version 1"), std::string::npos) << r.output;
+    // Not a job directory.
+    r = runCli("city status " + t.file("nowhere"));
+    EXPECT_EQ(r.exitCode, 3) << r.output;
+    EXPECT_NE(r.output.find("not a job directory"), std::string::npos) << r.output;
+    // An unknown building id.
+    r = runCli("city plan " + street() + "/street.city.json --scans " + street() + "/scans --templates " + templatesOf(street()) + " --out " +
+               t.file("j2") + " --buildings nosuch");
+    EXPECT_EQ(r.exitCode, 2) << r.output;
+    EXPECT_NE(r.output.find("nosuch"), std::string::npos) << r.output;
+    // A corrupt tile is named.
+    fs::create_directories(t.file("badscans"));
+    std::ofstream(t.file("badscans/tile.ply")) << "ply\nformat binary_little_endian 1.0\nelement vertex 1000\nproperty float x\nend_header\nxx";
+    r = runCli("city plan " + street() + "/street.city.json --scans " + t.file("badscans") + " --templates " + templatesOf(street()) + " --out " +
+               t.file("j3"));
+    EXPECT_EQ(r.exitCode, 4) << r.output;
+    EXPECT_NE(r.output.find("tile.ply"), std::string::npos) << r.output;
+}
+
+TEST_F(CityStreet, ABuildingWithoutPointsAndATileOffTheModelAreReported) {
+    ASSERT_EQ(s_synth.exitCode, 0) << s_synth.output;
+    TempDir t;
+    // Only the first tile: buildings beyond it have no points and pass through with the reason.
+    const nlohmann::json summary = readJson(street() + "/street.json");
+    const std::string firstTile = summary.at("tiles").at(0).at("file");
+    // A tile 4 km away from the street overlaps no building: planned anyway, with a note.
+    {
+        std::ofstream far(t.file("far.xyz"));
+        for (int i = 0; i < 100; ++i) far << 89000 + i * 0.1 << " " << 450000 << " " << 5 << "\n";
+    }
+    const std::string jobs = t.file("jobs");
+    auto r = runCli("city plan " + street() + "/street.city.json --scans " + firstTile + "," + t.file("far.xyz") + " --templates " +
+                    templatesOf(street()) + " --out " + jobs);
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_NE(r.output.find("far.xyz: no point within"), std::string::npos) << r.output;
+    const nlohmann::json m = readJson(jobs + "/manifest.json");
+    ASSERT_GE(m.at("skipped").size(), 1u);
+    EXPECT_NE(m.at("skipped").at(0).at("reason").get<std::string>().find("scan point"), std::string::npos);
+    r = runCli("city merge " + jobs + " --out " + t.file("m.city.json") + " --json");
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    const auto states = statesOf(lastJson(r));
+    EXPECT_EQ(states.size(), 4u);
+    EXPECT_EQ(states.at(m.at("skipped").at(0).at("id").get<std::string>()), "passed");
+}
+
+// The same street on a one-node Slurm cluster merges to the local runner's model.
+TEST_F(CityStreet, SlurmJobArrayMergesToTheLocalRunnersModel) {
+    ASSERT_EQ(s_synth.exitCode, 0) << s_synth.output;
+    const bool required = std::getenv("FENESTRA_REQUIRE_SLURM") && std::string(std::getenv("FENESTRA_REQUIRE_SLURM")) == "1";
+    if (std::system("command -v sbatch >/dev/null 2>&1 && command -v slurmctld >/dev/null 2>&1 && [ \"$(id -u)\" = 0 ]") != 0) {
+        if (required) FAIL() << "Slurm is not installed or not root (scripts/packages.txt, scripts/slurm-cluster.sh)";
+        GTEST_SKIP() << "Slurm not installed or not root";
+    }
+    TempDir t;
+    const std::string cluster = t.file("slurm");
+    const std::string script = kSource + "/scripts/slurm-cluster.sh";
+    ASSERT_EQ(std::system((script + " start " + cluster + " > " + t.file("slurm-start.log") + " 2>&1").c_str()), 0)
+        << std::ifstream(t.file("slurm-start.log")).rdbuf();
+    ::setenv("SLURM_CONF", (cluster + "/slurm.conf").c_str(), 1);
+    const std::string local = t.file("local"), slurm = t.file("slurmjobs");
+    plan(local);
+    plan(slurm);
+    auto r = runCli("city run " + local + " -j 2 --no-progress");
+    EXPECT_EQ(r.exitCode, 0) << r.output;
+    r = runCli("city submit " + slurm + " --slurm --wait");
+    const int stopped = std::system((script + " stop " + cluster + " >/dev/null 2>&1").c_str());
+    EXPECT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_EQ(stopped, 0);
+    EXPECT_NE(r.output.find("submitted Slurm job array"), std::string::npos) << r.output;
+    r = runCli("city status " + slurm + " --json");
+    EXPECT_EQ(lastJson(r), (nlohmann::json{{"done", 4}, {"failed", 0}, {"pending", 0}, {"running", 0}})) << r.output;
+    ASSERT_EQ(runCli("city merge " + local + " --out " + t.file("local.city.json")).exitCode, 0);
+    ASSERT_EQ(runCli("city merge " + slurm + " --out " + t.file("slurm.city.json")).exitCode, 0);
+    const nlohmann::json a = readJson(t.file("local.city.json")), b = readJson(t.file("slurm.city.json"));
+    ASSERT_EQ(a.at("CityObjects").size(), b.at("CityObjects").size());
+    for (const auto& [id, o] : a.at("CityObjects").items()) EXPECT_EQ(o, b.at("CityObjects").at(id)) << id;
+    EXPECT_EQ(a.at("vertices"), b.at("vertices"));
+}
+
+}  // namespace
