@@ -56,6 +56,12 @@ SplitPlotData splitPlotData(const lidar::FacadeGrid& g, const lidar::SplitParams
     }
     d.vertical = g.functions.vertical;
     d.columnLines = g.columnLines;
+    for (std::size_t i = 0; i < g.floors.size(); ++i) {
+        const lidar::FloorRow& fl = g.floors[i];
+        char head[128];
+        std::snprintf(head, sizeof head, "region %d, floor %zu [%.2f, %.2f] m, %s: ", fl.region, i, fl.bottom, fl.top, lidar::toString(fl.kind));
+        d.replication.push_back(head + fl.replication);
+    }
     // Interior zero runs: after a 1→0 and before a 0→1 transition (zeroIntervalMedians' runs).
     const auto& f = d.vertical;
     std::size_t i = 0;
@@ -422,6 +428,8 @@ void SplitPlotPanel::draw() {
     ImGui::TextDisabled("F(L_H): red = floor lines, grey rings = rejected minima; blue bar = confident floor");
     plotVertical(d);
     ImGui::TextDisabled("F(L_V) of floor %d: blue = zero intervals and their medians", d.confidentFloor);
+    if (ImGui::CollapsingHeader("Replication per floor"))
+        for (const std::string& line : d.replication) ImGui::TextWrapped("%s", line.c_str());
 }
 
 void registerSplitPlotPanel(StudioExtensions& ext) {

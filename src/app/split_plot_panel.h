@@ -50,6 +50,9 @@ struct SplitPlotData {
     std::vector<std::uint8_t> vertical;        // F(L_V) of the confident floor at x = i · step
     std::vector<std::pair<double, double>> zeroIntervals;  // interior zero runs [begin, end], metres
     std::vector<double> columnLines;  // medians of the zero intervals (the confident floor's)
+    /// Per floor (grid order: region by region, bottom to top): "region R, floor I [bottom, top] m,
+    /// kind: why it was or was not replicated" (FloorRow::replication).
+    std::vector<std::string> replication;
 };
 
 /// Reads the plot from a split: re-applies the floor rule of splitFacade (deepest minima first,

@@ -92,6 +92,65 @@ TreeLayout layoutOf(const FacadeGrid& grid, int imageWidth, int imageHeight, dou
 }
 
 SplitLayout wallLayout(const FacadeGrid& grid, int imageWidth, int imageHeight, double m) {
+    if (grid.regions.size() > 1) {
+        // regions → floors → tiles: the root split vertically at the region cuts, each region
+        // horizontally at its floors (and at its top when the outline is lower than the raster:
+        // the band above is outside the wall, kind "outside"), each floor vertically at its columns.
+        std::vector<double> cuts;
+        for (std::size_t r = 1; r < grid.regions.size(); ++r) cuts.push_back(grid.regions[r].x0 / m);
+        SplitLayout root;
+        root.direction = SplitDirection::Vertical;
+        root.positions = cleanLines(cuts, 0.0, imageWidth, 1.0);
+        std::vector<double> xe{0.0};
+        xe.insert(xe.end(), root.positions.begin(), root.positions.end());
+        xe.push_back(imageWidth);
+        for (std::size_t c = 0; c + 1 < xe.size(); ++c) {
+            const double xMid = 0.5 * (xe[c] + xe[c + 1]) * m;
+            const FacadeRegion* reg = nullptr;
+            for (const FacadeRegion& r : grid.regions)
+                if (xMid >= r.x0 && xMid <= r.x1) reg = &r;
+            SplitLayout region;
+            region.direction = SplitDirection::Horizontal;
+            region.extra["region"] = num(static_cast<double>(reg ? reg - grid.regions.data() : -1));
+            if (!reg) {
+                root.children.push_back(std::move(region));
+                continue;
+            }
+            std::vector<double> rows;
+            for (double y : reg->floorLines) rows.push_back((grid.height - y) / m);
+            if (reg->top < grid.height - m) rows.push_back((grid.height - reg->top) / m);
+            region.positions = cleanLines(rows, 0.0, imageHeight, 1.0);
+            std::vector<double> be{0.0};
+            be.insert(be.end(), region.positions.begin(), region.positions.end());
+            be.push_back(imageHeight);
+            for (std::size_t b = 0; b + 1 < be.size(); ++b) {
+                const double yMid = grid.height - 0.5 * (be[b] + be[b + 1]) * m;
+                SplitLayout band;
+                band.direction = SplitDirection::Vertical;
+                const FloorRow* fl = nullptr;
+                for (int i = reg->firstFloor; i < reg->firstFloor + reg->floorCount; ++i)
+                    if (yMid >= grid.floors[static_cast<std::size_t>(i)].bottom && yMid <= grid.floors[static_cast<std::size_t>(i)].top) fl = &grid.floors[static_cast<std::size_t>(i)];
+                if (fl) {
+                    std::vector<double> cols;
+                    for (double x : fl->columnLines) cols.push_back(x / m);
+                    band.positions = cleanLines(cols, xe[c], xe[c + 1], 1.0);
+                    band.extra["kind"] = toString(fl->kind);
+                    band.extra["confidence"] = num(fl->confidence);
+                    band.extra["replicated"] = fl->replicated ? "true" : "false";
+                } else {
+                    band.extra["kind"] = "outside";
+                }
+                region.children.push_back(std::move(band));
+            }
+            if (region.positions.empty()) {
+                SplitLayout only = region.children.front();
+                only.extra["region"] = region.extra["region"];
+                region = std::move(only);
+            }
+            root.children.push_back(std::move(region));
+        }
+        return root;
+    }
     const TreeLayout t = layoutOf(grid, imageWidth, imageHeight, m);
     SplitLayout top;
     std::vector<double> bandEdges{0.0};

@@ -36,7 +36,9 @@ TreeLayout layoutOf(const FacadeGrid& grid, int imageWidth, int imageHeight, dou
 
 /// The same as the nested layout of a wall root (floors → tiles) for ReplaceChildren; each floor
 /// carries the extra attributes "kind", "confidence" and "replicated". `grid.height` must be the
-/// raster's height in metres (imageHeight · metresPerPixel).
+/// raster's height in metres (imageHeight · metresPerPixel). A grid of several regions gives
+/// regions → floors → tiles (each region child carries "region", the band above a region's top
+/// "kind" = "outside"); layoutOf describes only the one-region case.
 SplitLayout wallLayout(const FacadeGrid& grid, int imageWidth, int imageHeight, double metresPerPixel);
 
 /// Adds one façade for the wall as ONE undo step ("LiDAR façade NAME"): AddFacade, the floor split,

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numeric>
 
 namespace fenestra::lidar {
@@ -140,6 +141,46 @@ std::vector<Opening2D> tileOpenings(const std::vector<glm::dvec2>& boundary, dou
 
 }  // namespace
 
+std::vector<FacadeTile> FacadeGrid::tiles() const {
+    std::vector<FacadeTile> out;
+    for (std::size_t i = 0; i < floors.size(); ++i) {
+        const FloorRow& f = floors[i];
+        std::vector<double> e{f.x0};
+        for (double c : f.columnLines)
+            if (c > f.x0 && c < f.x1) e.push_back(c);
+        e.push_back(f.x1);
+        for (std::size_t j = 0; j + 1 < e.size(); ++j) out.push_back({e[j], f.bottom, e[j + 1], f.top, f.region, static_cast<int>(i), static_cast<int>(j)});
+    }
+    return out;
+}
+
+std::vector<int> tilesOfElements(const FacadeGrid& grid, const std::vector<Opening2D>& elements) {
+    const std::vector<FacadeTile> tiles = grid.tiles();
+    std::vector<int> out;
+    for (const Opening2D& e : elements) {
+        const double cx = 0.5 * (e.x0 + e.x1), cy = 0.5 * (e.y0 + e.y1);
+        int k = -1;
+        for (std::size_t i = 0; i < tiles.size() && k < 0; ++i)
+            if (cx >= tiles[i].u0 && cx < tiles[i].u1 && cy >= tiles[i].v0 && cy < tiles[i].v1) k = static_cast<int>(i);
+        out.push_back(k);
+    }
+    return out;
+}
+
+int elementsAloneInTiles(const FacadeGrid& grid, const std::vector<Opening2D>& elements, double inside) {
+    const std::vector<FacadeTile> tiles = grid.tiles();
+    const std::vector<int> of = tilesOfElements(grid, elements);
+    int alone = 0;
+    for (std::size_t i = 0; i < elements.size(); ++i) {
+        if (of[i] < 0 || std::count(of.begin(), of.end(), of[i]) != 1) continue;
+        const FacadeTile& t = tiles[static_cast<std::size_t>(of[i])];
+        const Opening2D& e = elements[i];
+        const double ix = std::max(0.0, std::min(t.u1, e.x1) - std::max(t.u0, e.x0)), iy = std::max(0.0, std::min(t.v1, e.y1) - std::max(t.v0, e.y0));
+        alone += ix * iy >= inside * (e.x1 - e.x0) * (e.y1 - e.y0);
+    }
+    return alone;
+}
+
 const char* toString(FloorKind k) {
     switch (k) {
         case FloorKind::Ground: return "ground";
@@ -164,6 +205,31 @@ double estimateSpacing(const std::vector<glm::dvec2>& points) {
         occ[static_cast<std::size_t>((p.y - y0) / cell) * cols + static_cast<std::size_t>((p.x - x0) / cell)] = 1;
     const double area = std::accumulate(occ.begin(), occ.end(), 0.0) * cell * cell;
     return std::sqrt(area / static_cast<double>(points.size()));
+}
+
+double sparseSpacing(const std::vector<glm::dvec2>& points, double quantile) {
+    if (points.empty()) return 0.0;
+    // 1 m cells wholly covered by wall (all sixteen 0.25 m sub-cells hold a point): openings and
+    // shadows do not dilute their density.
+    double x0 = std::numeric_limits<double>::max(), y0 = x0;
+    for (const auto& p : points) {
+        x0 = std::min(x0, p.x);
+        y0 = std::min(y0, p.y);
+    }
+    std::map<std::pair<long, long>, std::pair<int, std::uint16_t>> cells;  // count, sub-cell mask
+    for (const auto& p : points) {
+        const double fx = p.x - x0, fy = p.y - y0;
+        auto& c = cells[{static_cast<long>(fx), static_cast<long>(fy)}];
+        ++c.first;
+        c.second |= static_cast<std::uint16_t>(1u << (static_cast<int>((fy - std::floor(fy)) * 4) * 4 + static_cast<int>((fx - std::floor(fx)) * 4)));
+    }
+    std::vector<double> sp;
+    for (const auto& [k, c] : cells)
+        if (c.second == 0xFFFF) sp.push_back(1.0 / std::sqrt(static_cast<double>(c.first)));
+    if (sp.size() < 10) return estimateSpacing(points);
+    const std::size_t i = std::min(sp.size() - 1, static_cast<std::size_t>(quantile * static_cast<double>(sp.size() - 1)));
+    std::nth_element(sp.begin(), sp.begin() + static_cast<long>(i), sp.end());
+    return sp[i];
 }
 
 std::vector<double> horizontalSplittingFunction(const std::vector<double>& ys, double h, double y0, double step, std::size_t count) {
@@ -284,115 +350,14 @@ double mutualInformation(const std::vector<int>& a, const std::vector<int>& b) {
     return mi;
 }
 
-FacadeGrid splitFacade(const std::vector<glm::dvec2>& points, double width, double height, const SplitParams& p) {
-    if (!(p.h > 0) || !(p.w > 0) || !(p.sampleStep > 0) || !(p.gridCell > 0) || p.alpha < 0 || p.hullDistance < 0)
-        throw InvalidArgumentError("façade split: h, w, the sample step and the grid cell must be positive, alpha and d not negative");
-    if (!(width > 0) || !(height > 0)) throw InvalidArgumentError("façade split: the wall rectangle is empty");
-    if (points.size() < 10) throw InvalidArgumentError("façade split: the wall has only " + std::to_string(points.size()) + " points");
-    FacadeGrid g;
-    g.width = width;
-    g.height = height;
-
-    // ---- boundary points (alpha shape minus those near the convex hull) ----
+// The paper's split (Section 4.2) of one rectangular region [0, width] × [0, height] of the wall, in
+// the region's own frame: floors by F(L_H), confidence, column lines by F(L_V), replication. g holds
+// the region's boundary points, alpha and spacing; comp / bigComp the empty-cell components (cells of
+// ecell, ec × er, column 0 at the region's left edge); hull the convex hull of the wall's points.
+static void splitRegion(const std::vector<glm::dvec2>& points, double width, double height, const SplitParams& p, FacadeGrid& g,
+                 const std::vector<int>& comp, const std::vector<char>& bigComp, int ec, int er, double ecell,
+                 const std::vector<glm::dvec2>& hull) {
     auto t = Clock::now();
-    g.spacing = estimateSpacing(points);
-    g.alpha = p.alpha > 0 ? p.alpha : std::max(0.1, 2.0 * g.spacing);
-    // One point per alpha/2 cell: the alpha disc cannot slip between such points, so the holes the
-    // alpha shape sees are unchanged, while dense scans (4.7 M points) shrink to what the wall area
-    // needs — the Delaunay triangulation dominates otherwise.
-    std::vector<glm::dvec2> thin;
-    {
-        const double cell = g.alpha / 2;
-        double x0 = std::numeric_limits<double>::max(), y0 = x0, x1 = -x0, y1 = -x0;
-        for (const auto& q : points) {
-            x0 = std::min(x0, q.x);
-            y0 = std::min(y0, q.y);
-            x1 = std::max(x1, q.x);
-            y1 = std::max(y1, q.y);
-        }
-        const std::size_t cols = static_cast<std::size_t>((x1 - x0) / cell) + 1, rows = static_cast<std::size_t>((y1 - y0) / cell) + 1;
-        if (cols * rows < 64u * 1024 * 1024) {
-            std::vector<std::uint8_t> taken(cols * rows, 0);
-            for (const auto& q : points) {
-                const std::size_t k = static_cast<std::size_t>((q.y - y0) / cell) * cols + static_cast<std::size_t>((q.x - x0) / cell);
-                if (!taken[k]) {
-                    taken[k] = 1;
-                    // A tiny deterministic jitter (1e-3 of a cell): scanners sample on regular angular
-                    // grids, and co-circular points send the Delaunay predicates to exact arithmetic.
-                    const std::uint64_t hsh = (k + 1) * 0x9E3779B97F4A7C15ull;
-                    const double jx = (static_cast<double>(hsh >> 40) / 16777216.0 - 0.5) * 1e-3 * cell;
-                    const double jy = (static_cast<double>((hsh >> 16) & 0xFFFFFF) / 16777216.0 - 0.5) * 1e-3 * cell;
-                    thin.push_back({q.x + jx, q.y + jy});
-                }
-            }
-        } else {
-            thin = points;
-        }
-    }
-    const std::vector<std::uint32_t> bidx = alphaShapeBoundary(thin, g.alpha);
-    const std::vector<glm::dvec2> hull = convexHull(thin);
-    // Occlusion shadows: 4-connected empty cells (cell = 2 alpha: the alpha shape sees no hole much
-    // smaller, and at ~16 points per cell neither random gaps nor the scan-line pattern of a solid
-    // wall leave empty cells) forming a region larger than maxHoleArea, or touching the wall
-    // rectangle's border (outside the scanned wall).
-    const double ecell = 2.0 * g.alpha;
-    const int ec = static_cast<int>(std::ceil(width / ecell)) + 1, er = static_cast<int>(std::ceil(height / ecell)) + 1;
-    std::vector<int> comp(static_cast<std::size_t>(ec) * er, -1);  // -2 occupied, else component id
-    std::vector<char> bigComp;
-    if (p.maxHoleArea > 0) {
-        for (const auto& q : points) {
-            const int cx = static_cast<int>(q.x / ecell), cy = static_cast<int>(q.y / ecell);
-            if (cx >= 0 && cy >= 0 && cx < ec && cy < er) comp[static_cast<std::size_t>(cy) * ec + cx] = -2;
-        }
-        std::vector<int> stack;
-        for (int start = 0; start < ec * er; ++start) {
-            if (comp[start] != -1) continue;
-            const int id = static_cast<int>(bigComp.size());
-            bool border = false;
-            long cells = 0;
-            stack.assign(1, start);
-            comp[start] = id;
-            while (!stack.empty()) {
-                const int k = stack.back();
-                stack.pop_back();
-                ++cells;
-                const int x = k % ec, y = k / ec;
-                // With groundOpenings a region reaching only the bottom edge is judged by its area.
-                border = border || x == 0 || x == ec - 1 || y == er - 1 || (y == 0 && !p.groundOpenings);
-                const int nb[4][2] = {{x - 1, y}, {x + 1, y}, {x, y - 1}, {x, y + 1}};
-                for (const auto& n : nb) {
-                    if (n[0] < 0 || n[1] < 0 || n[0] >= ec || n[1] >= er) continue;
-                    const int kk = n[1] * ec + n[0];
-                    if (comp[kk] == -1) {
-                        comp[kk] = id;
-                        stack.push_back(kk);
-                    }
-                }
-            }
-            bigComp.push_back(border || static_cast<double>(cells) * ecell * ecell > p.maxHoleArea);
-        }
-    }
-    auto nearShadow = [&](const glm::dvec2& q) {
-        if (bigComp.empty()) return false;
-        const int cx = static_cast<int>(q.x / ecell), cy = static_cast<int>(q.y / ecell);
-        for (int dy = -1; dy <= 1; ++dy)
-            for (int dx = -1; dx <= 1; ++dx) {
-                const int x = cx + dx, y = cy + dy;
-                if (x < 0 || y < 0 || x >= ec || y >= er) continue;
-                const int c = comp[static_cast<std::size_t>(y) * ec + x];
-                if (c >= 0 && bigComp[c]) return true;
-            }
-        return false;
-    };
-    for (std::uint32_t i : bidx) {
-        const glm::dvec2& q = thin[i];
-        if (nearShadow(q)) continue;
-        double d = std::numeric_limits<double>::max();
-        for (std::size_t k = 0; k < hull.size(); ++k) d = std::min(d, segmentDistance(q, hull[k], hull[(k + 1) % hull.size()]));
-        if (d > p.hullDistance) g.boundary.push_back(q);
-    }
-    g.ms.boundary = msSince(t);
-
     // ---- horizontal splitting: floors ----
     t = Clock::now();
     const std::size_t ny = static_cast<std::size_t>(std::floor(height / p.sampleStep)) + 1;
@@ -406,6 +371,15 @@ FacadeGrid splitFacade(const std::vector<glm::dvec2>& points, double width, doub
         // Slices under minFloorHeight are meaningless: deepest minima first, a line is kept only if
         // it stays minFloorHeight away from the wall's bottom and top and from every kept line.
         std::vector<double> cand = g.functions.minima;
+        // A flat stretch of F(L_H) from the bottom edge (a blank ground floor, nothing below its first
+        // row) is a minimum too, though not an interior one: its middle is a candidate, which the
+        // blank-bottom rule below moves under the row.
+        if (p.blankBottomLine && !g.functions.horizontal.empty()) {
+            const auto& f = g.functions.horizontal;
+            std::size_t e = 0;
+            while (e + 1 < f.size() && f[e + 1] == f[0]) ++e;
+            if (f[0] == 0.0 && static_cast<double>(e) * p.sampleStep >= p.minFloorHeight && e + 1 < f.size()) cand.push_back(0.5 * static_cast<double>(e) * p.sampleStep);
+        }
         auto value = [&](double y) { return g.functions.horizontal[static_cast<std::size_t>(std::lround(y / p.sampleStep))]; };
         std::stable_sort(cand.begin(), cand.end(), [&](double a, double b) { return value(a) < value(b); });
         std::vector<double> hist(ny, 0.0);
@@ -434,6 +408,34 @@ FacadeGrid splitFacade(const std::vector<glm::dvec2>& points, double width, doub
             if (ok) g.floorLines.push_back(y);
         }
         std::sort(g.floorLines.begin(), g.floorLines.end());
+        // A blank band at the bottom (a windowless ground floor, issue 11): F(L_H) is flat there and its
+        // minimum is the plateau's middle, wherever the slab is. The line goes as far below the lowest
+        // row above it as the other floor lines lie below their rows (the rows' measured sill).
+        // Blank: the boundary points below the line cover under a quarter of the 0.5 m stretches along
+        // the wall that the median band above covers (a tree trunk's narrow shadow is no row of elements).
+        auto spread = [&](double a, double b) {
+            std::vector<char> bin(static_cast<std::size_t>(width / 0.5) + 2, 0);
+            for (const auto& q : g.boundary)
+                if (q.y >= a && q.y < b && q.x >= 0 && q.x <= width) bin[static_cast<std::size_t>(q.x / 0.5)] = 1;
+            return static_cast<long>(std::count(bin.begin(), bin.end(), 1));
+        };
+        std::vector<long> bands;
+        for (std::size_t k = 0; k + 1 < g.floorLines.size(); ++k) bands.push_back(spread(g.floorLines[k], g.floorLines[k + 1]));
+        std::sort(bands.begin(), bands.end());
+        const bool blank = !bands.empty() && 4 * spread(-1.0, g.floorLines.empty() ? 0.0 : g.floorLines.front()) < bands[bands.size() / 2];
+        if (p.blankBottomLine && g.floorLines.size() >= 2 && blank) {
+            auto lowestAbove = [&](double y) {
+                double m = std::numeric_limits<double>::max();
+                for (double q : ys)
+                    if (q > y) m = std::min(m, q);
+                return m;
+            };
+            std::vector<double> sills;
+            for (std::size_t k = 1; k < g.floorLines.size(); ++k) sills.push_back(lowestAbove(g.floorLines[k]) - g.floorLines[k]);
+            std::nth_element(sills.begin(), sills.begin() + static_cast<long>(sills.size() / 2), sills.end());
+            const double y = lowestAbove(g.floorLines.front()) - sills[sills.size() / 2];
+            if (y >= p.minFloorHeight && g.floorLines[1] - y >= p.minFloorHeight) g.floorLines.front() = y;
+        }
     }
     std::vector<double> edges{0.0};
     edges.insert(edges.end(), g.floorLines.begin(), g.floorLines.end());
@@ -502,10 +504,23 @@ FacadeGrid splitFacade(const std::vector<glm::dvec2>& points, double width, doub
     }
     // A floor with a visible share of occlusion cannot be the confident floor: its column lines
     // would miss the shadowed columns, and Sim + Coverage alone let such a floor win (see the header).
-    for (int pass = 0; pass < 2 && g.confidentFloor < 0; ++pass)
+    // Nor can a floor without elements (a blank ground floor is the best-covered band under trees):
+    // its boundary points must spread over at least a quarter of the 0.5 m stretches the most
+    // spread regular floor covers (issue 11).
+    std::vector<long> spreadOf(static_cast<std::size_t>(nf), 0);
+    long maxSpread = 0;
+    for (int i = 0; i < nf; ++i) {
+        std::vector<char> bin(static_cast<std::size_t>(width / 0.5) + 2, 0);
+        for (const auto& q : g.boundary)
+            if (q.y >= g.floors[i].bottom && q.y < g.floors[i].top && q.x >= 0 && q.x <= width) bin[static_cast<std::size_t>(q.x / 0.5)] = 1;
+        spreadOf[static_cast<std::size_t>(i)] = static_cast<long>(std::count(bin.begin(), bin.end(), 1));
+        if (g.floors[i].kind == FloorKind::Regular) maxSpread = std::max(maxSpread, spreadOf[static_cast<std::size_t>(i)]);
+    }
+    for (int pass = 0; pass < 3 && g.confidentFloor < 0; ++pass)
         for (int i = 0; i < nf; ++i) {
             const FloorRow& f = g.floors[i];
             if (f.kind != FloorKind::Regular || (pass == 0 && f.coverage < p.confidentMinCoverage)) continue;
+            if (pass < 2 && p.replicateNeedsEvidence && 4 * spreadOf[static_cast<std::size_t>(i)] < maxSpread) continue;
             if (g.confidentFloor < 0 || f.confidence > g.floors[g.confidentFloor].confidence) g.confidentFloor = i;
         }
     g.ms.confidence = msSince(t);
@@ -668,6 +683,168 @@ FacadeGrid splitFacade(const std::vector<glm::dvec2>& points, double width, doub
     g.ms.vertical = msSince(t);
 
     // ---- floor replication: occluded or sparse floors become copies of the confident one ----
+    auto scannedShare = [&](double x0, double x1, double y0, double y1) {
+        if (bigComp.empty()) return 1.0;
+        long all = 0, scanned = 0;
+        for (int cy = static_cast<int>(y0 / ecell); cy < er && cy * ecell < y1; ++cy)
+            for (int cx = std::max(0, static_cast<int>(x0 / ecell)); cx < ec && cx * ecell < x1; ++cx) {
+                ++all;
+                const int c = comp[static_cast<std::size_t>(cy) * ec + cx];
+                scanned += !(c >= 0 && bigComp[c]);
+            }
+        return all ? static_cast<double>(scanned) / static_cast<double>(all) : 1.0;
+    };
+    auto pct = [](double x) { return std::to_string(static_cast<int>(std::lround(100.0 * x))) + " %"; };
+    for (int i = 0; i < nf; ++i) {
+        FloorRow& f = g.floors[i];
+        if (f.kind != FloorKind::Regular) f.replication = std::string(toString(f.kind)) + " floor: modelled on its own, never replicated";
+        else if (i == g.confidentFloor) f.replication = "confident floor (the source of replication)";
+        else if (!p.replicate) f.replication = "replication off";
+    }
+    if (p.replicate && g.confidentFloor >= 0 && p.replicateNeedsEvidence) {
+        // Replication with evidence (issue 11): a floor's visible openings stay as measured; a tile gets
+        // an element only where an occluder explains the missing evidence (the tile's scanned share is
+        // under replicateBelow of the source's) and the floor's own visible part shows openings (or the
+        // floor has no points at all). The copy comes from the same column of the confident floor, or
+        // of the most confident floor that saw an opening there (up the column), and is placed at the
+        // height of its own row's visible openings (along the row) before the confident floor's offset.
+        const FloorRow& conf = g.floors[g.confidentFloor];
+        std::vector<double> ex{0.0};
+        ex.insert(ex.end(), conf.columnLines.begin(), conf.columnLines.end());
+        ex.push_back(width);
+        const std::size_t nt = ex.size() - 1;
+        auto tileOfX = [&](double x) { return static_cast<std::size_t>(std::upper_bound(ex.begin() + 1, ex.end() - 1, x) - (ex.begin() + 1)); };
+        auto openingIn = [&](const FloorRow& f, std::size_t j) -> const Opening2D* {
+            for (const Opening2D& o : f.openings)
+                if (!o.replicated && tileOfX(0.5 * (o.x0 + o.x1)) == j) return &o;
+            return nullptr;
+        };
+        std::vector<int> byConfidence;
+        for (int i = 0; i < nf; ++i)
+            if (g.floors[i].kind == FloorKind::Regular) byConfidence.push_back(i);
+        std::stable_sort(byConfidence.begin(), byConfidence.end(), [&](int a, int b) { return g.floors[a].confidence > g.floors[b].confidence; });
+        auto median = [](std::vector<double> v) {
+            std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+            return v[v.size() / 2];
+        };
+        std::vector<FloorRow> before = g.floors;  // visible openings only: sources never chain
+        for (int i = 0; i < nf; ++i) {
+            FloorRow& f = g.floors[i];
+            if (f.kind != FloorKind::Regular) continue;  // the confident floor too: its occluded tiles
+            const bool floorLevel = f.size < p.replicateBelow * conf.size;
+            long inBand = 0;
+            for (const auto& q : points) inBand += q.y >= f.bottom && q.y < f.top;
+            const bool noPoints = inBand == 0;
+            // Tiles whose scan is occluded, and the visible openings of the tiles that are not.
+            std::vector<char> occluded(nt, 0);
+            std::vector<double> d0, d1;
+            int visible = 0;
+            for (std::size_t j = 0; j < nt; ++j) {
+                const double mine = scannedShare(ex[j], ex[j + 1], f.bottom, f.top), ref = scannedShare(ex[j], ex[j + 1], conf.bottom, conf.top);
+                // A shadow with no wall scanned in the tile's upper quarter or anywhere above it may be sky
+                // (beside a gable, above a set-back, a crown over the wall's top): no evidence of wall there.
+                const double yq = f.bottom + 0.75 * (f.top - f.bottom);
+                const bool wallAbove = std::any_of(points.begin(), points.end(), [&](const glm::dvec2& q) { return q.y >= yq && q.x >= ex[j] && q.x < ex[j + 1]; });
+                occluded[j] = noPoints || (wallAbove && mine < p.replicateBelow * (i == g.confidentFloor ? 1.0 : ref));
+                const Opening2D* o = openingIn(before[i], j);
+                if (!o || occluded[j]) continue;
+                // Window-like: about the size (±35 %) of one of the confident floor's openings.
+                bool like = false;
+                for (const Opening2D& c : conf.openings)
+                    like = like || (std::abs((o->x1 - o->x0) - (c.x1 - c.x0)) <= 0.35 * (c.x1 - c.x0) &&
+                                     std::abs((o->y1 - o->y0) - (c.y1 - c.y0)) <= 0.35 * (c.y1 - c.y0));
+                if (!like) continue;
+                ++visible;
+                if (const Opening2D* c = openingIn(conf, j)) {
+                    d0.push_back(o->y0 - c->y0);
+                    d1.push_back(o->y1 - c->y1);
+                }
+            }
+            const long nOcc = std::count(occluded.begin(), occluded.end(), 1);
+            if (nOcc == 0) {
+                if (i == g.confidentFloor) continue;
+                f.replication = floorLevel ? "not replicated: size " + pct(f.size / conf.size) + " of the confident floor's, but no tile is occluded"
+                                           : "scanned: size " + pct(f.size / conf.size) + " of the confident floor's";
+                continue;
+            }
+            if (!noPoints && visible == 0) {
+                f.replication = "not replicated: " + std::to_string(nOcc) + " occluded tile(s), but its visible part (" + pct(f.coverage) +
+                                " covered) shows no window-like openings";
+                continue;
+            }
+            // The row's own visible window-like openings: their median size and height, and whether they
+            // sit centred in their tiles (then an occluded tile that no floor saw is implied by the row).
+            std::vector<double> rw, ry0, ry1, roff;
+            for (std::size_t j = 0; j < nt; ++j) {
+                const Opening2D* o = openingIn(before[i], j);
+                if (!o || occluded[j]) continue;
+                for (const Opening2D& c : conf.openings)
+                    if (std::abs((o->x1 - o->x0) - (c.x1 - c.x0)) <= 0.35 * (c.x1 - c.x0) && std::abs((o->y1 - o->y0) - (c.y1 - c.y0)) <= 0.35 * (c.y1 - c.y0)) {
+                        rw.push_back(o->x1 - o->x0);
+                        ry0.push_back(o->y0);
+                        ry1.push_back(o->y1);
+                        roff.push_back(std::abs(0.5 * (o->x0 + o->x1) - 0.5 * (ex[j] + ex[j + 1])));
+                        break;
+                    }
+            }
+            const std::vector<double>& rowLike = rw;
+            const bool rowCentred = !roff.empty() && median(roff) <= 0.15;
+            const double rowW = rw.empty() ? 0.0 : median(rw), rowY0 = ry0.empty() ? 0.0 : median(ry0), rowY1 = ry1.empty() ? 0.0 : median(ry1);
+            // Along the row: the visible openings' heights; else the floor offset refined by the y alignment.
+            const double fallback = (f.bottom - conf.bottom) + alignRows(grids[g.confidentFloor], grids[i], maxShift) * cell;
+            const double dy0 = d0.empty() ? fallback : median(d0), dy1 = d1.empty() ? fallback : median(d1);
+            int done = 0;
+            for (std::size_t j = 0; j < nt; ++j) {
+                if (!occluded[j]) continue;
+                // Source: the confident floor's opening in this column, else the most confident floor's
+                // visible one (up the column).
+                int src = -1;
+                const Opening2D* so = openingIn(before[g.confidentFloor], j);
+                if (so) src = g.confidentFloor;
+                for (std::size_t k = 0; !so && k < byConfidence.size(); ++k) {
+                    const int fi = byConfidence[k];
+                    if (fi == i) continue;
+                    const double share = scannedShare(ex[j], ex[j + 1], g.floors[fi].bottom, g.floors[fi].top);
+                    if (share < p.replicateBelow) continue;
+                    if ((so = openingIn(before[fi], j))) src = fi;
+                }
+                Opening2D implied;
+                if (!so && rowLike.size() >= 2 && rowCentred) {
+                    // Along the row: no floor saw this column, but the row's visible window-like openings
+                    // sit centred in their tiles: the occluded tile gets the row's median opening, centred.
+                    const double cx = 0.5 * (ex[j] + ex[j + 1]);
+                    implied = {cx - 0.5 * rowW, rowY0, cx + 0.5 * rowW, rowY1, true, i};
+                    if (implied.x0 > ex[j] && implied.x1 < ex[j + 1]) {
+                        so = &implied;
+                        src = i;
+                    }
+                }
+                if (!so) continue;
+                const FloorRow& sf = g.floors[src];
+                Opening2D o = *so;
+                // The source floor's opening relative to the confident floor's row, then this row's offset.
+                const double r0 = src == g.confidentFloor ? 0.0 : (sf.bottom - conf.bottom), r1 = r0;
+                o.y0 = std::clamp(src == i ? so->y0 : so->y0 - r0 + dy0, f.bottom, f.top);
+                o.y1 = std::clamp(src == i ? so->y1 : so->y1 - r1 + dy1, f.bottom, f.top);
+                o.replicated = true;
+                o.sourceFloor = src;
+                if (!(o.y1 > o.y0)) continue;
+                auto inTile = [&](const Opening2D& q) { return tileOfX(0.5 * (q.x0 + q.x1)) == j; };
+                f.openings.erase(std::remove_if(f.openings.begin(), f.openings.end(), inTile), f.openings.end());
+                f.openings.push_back(o);
+                ++done;
+            }
+            std::sort(f.openings.begin(), f.openings.end(), [](const Opening2D& a, const Opening2D& b) { return a.x0 < b.x0; });
+            f.replicatedTiles = done;
+            f.replicated = floorLevel && done > 0;
+            f.replication = std::string(i == g.confidentFloor ? "confident floor; " : "") + (done > 0 ? "replicated " + std::to_string(done) + " of " + std::to_string(nOcc) + " occluded tile(s)"
+                                      : "not replicated: " + std::to_string(nOcc) + " occluded tile(s), no column shows an opening there") +
+                            (noPoints ? " (no points in the band)"
+                                      : ", evidence: " + std::to_string(visible) + " visible opening(s) in the row" +
+                                            (d0.empty() ? ", aligned by the floor offset" : ", aligned to them"));
+        }
+        return;
+    }
     if (p.replicate && g.confidentFloor >= 0) {
         const FloorRow& conf = g.floors[g.confidentFloor];
         for (int i = 0; i < nf; ++i) {
@@ -684,18 +861,9 @@ FacadeGrid splitFacade(const std::vector<glm::dvec2>& points, double width, doub
             }
             f.columnLines = conf.columnLines;
             f.replicated = true;
+            f.replication = "replicated: size " + pct(f.size / conf.size) + " of the confident floor's (the paper's rule)";
         }
         if (p.replicateTiles && !bigComp.empty()) {
-            auto scannedShare = [&](double x0, double x1, double y0, double y1) {
-                long all = 0, scanned = 0;
-                for (int cy = static_cast<int>(y0 / ecell); cy < er && cy * ecell < y1; ++cy)
-                    for (int cx = static_cast<int>(x0 / ecell); cx < ec && cx * ecell < x1; ++cx) {
-                        ++all;
-                        const int c = comp[static_cast<std::size_t>(cy) * ec + cx];
-                        scanned += !(c >= 0 && bigComp[c]);
-                    }
-                return all ? static_cast<double>(scanned) / static_cast<double>(all) : 1.0;
-            };
             std::vector<double> ex{0.0};
             ex.insert(ex.end(), conf.columnLines.begin(), conf.columnLines.end());
             ex.push_back(width);
@@ -718,9 +886,333 @@ FacadeGrid splitFacade(const std::vector<glm::dvec2>& points, double width, doub
                     }
                     ++f.replicatedTiles;
                 }
+                if (f.replicatedTiles > 0) f.replication = std::to_string(f.replicatedTiles) + " occluded tile(s) replicated";
+                else if (f.replication.empty()) f.replication = "scanned: size " + pct(f.size / conf.size) + " of the confident floor's";
             }
         }
     }
+}
+
+// Where the top of the wall's outline steps (a gable beside a lower house, a set-back): cut positions
+// in wall metres, left to right. The top of a column of ecell-wide cells is its highest occupied cell
+// with an occupied cell below (a stray point is no wall); a step is a change of at least regionStep
+// between the medians of the 0.8 m on either side. The cut goes into the nearest vertical gap of the
+// boundary points below the lower top (at most 2 points within ±w/2), at the gap's middle.
+static std::vector<double> regionCuts(const std::vector<glm::dvec2>& points, const std::vector<glm::dvec2>& boundary, double width,
+                                      double height, double ecell, const SplitParams& p, std::vector<double>* tops) {
+    std::vector<double> cuts;
+    if (!(p.regionStep > 0)) return cuts;
+    const int ec = static_cast<int>(std::ceil(width / ecell)) + 1, er = static_cast<int>(std::ceil(height / ecell)) + 1;
+    std::vector<char> occ(static_cast<std::size_t>(ec) * er, 0);
+    for (const auto& q : points) {
+        const int cx = static_cast<int>(q.x / ecell), cy = static_cast<int>(q.y / ecell);
+        if (cx >= 0 && cy >= 0 && cx < ec && cy < er) occ[static_cast<std::size_t>(cy) * ec + cx] = 1;
+    }
+    std::vector<double> top(static_cast<std::size_t>(ec), 0.0);
+    for (int cx = 0; cx < ec; ++cx)
+        for (int cy = er - 1; cy >= 1; --cy)
+            if (occ[static_cast<std::size_t>(cy) * ec + cx] && occ[static_cast<std::size_t>(cy - 1) * ec + cx]) {
+                top[static_cast<std::size_t>(cx)] = std::min(height, (cy + 1) * ecell);
+                break;
+            }
+    if (tops) *tops = top;
+    const int side = std::max(2, static_cast<int>(std::lround(0.8 / ecell)));
+    auto median = [&](int a, int b) {  // of the non-empty columns in [a, b)
+        std::vector<double> v;
+        for (int c = std::max(0, a); c < std::min(ec, b); ++c)
+            if (top[static_cast<std::size_t>(c)] > 0) v.push_back(top[static_cast<std::size_t>(c)]);
+        if (v.size() < 2) return -1.0;
+        std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+        return v[v.size() / 2];
+    };
+    struct Step {
+        int b;
+        double strength, low;
+    };
+    std::vector<Step> steps;
+    for (int b = side; b + side <= ec; ++b) {
+        const double l = median(b - side, b), r = median(b, b + side);
+        if (l < 0 || r < 0 || std::abs(l - r) < p.regionStep) continue;
+        if (!steps.empty() && b - steps.back().b <= side) {
+            if (std::abs(l - r) > steps.back().strength) steps.back() = {b, std::abs(l - r), std::min(l, r)};
+            continue;
+        }
+        steps.push_back({b, std::abs(l - r), std::min(l, r)});
+    }
+    // The medians tie over a few columns around a step: the step is where adjacent columns differ most.
+    for (Step& st : steps) {
+        int best = st.b;
+        for (int b = std::max(1, st.b - side); b <= std::min(ec - 1, st.b + side); ++b)
+            if (std::abs(top[static_cast<std::size_t>(b)] - top[static_cast<std::size_t>(b - 1)]) >
+                std::abs(top[static_cast<std::size_t>(best)] - top[static_cast<std::size_t>(best - 1)]))
+                best = b;
+        st.b = best;
+    }
+    const double step = 0.01, half = 0.5 * p.w;
+    for (const Step& st : steps) {
+        // An outline is straight: the lower side's top stays flat (±0.3 m) over 1.6 m from the step. The
+        // round lower edge of a tree crown hiding the wall's top is no set-back.
+        {
+            const bool leftLow = median(st.b - side, st.b) < median(st.b, st.b + side);
+            double lo = 1e9, hi = -1e9;
+            for (int k = 0; k < 2 * side; ++k) {
+                const int c = leftLow ? st.b - 1 - k : st.b + k;
+                if (c < 0 || c >= ec || top[static_cast<std::size_t>(c)] <= 0) continue;
+                lo = std::min(lo, top[static_cast<std::size_t>(c)]);
+                hi = std::max(hi, top[static_cast<std::size_t>(c)]);
+            }
+            if (!(hi - lo <= 0.3)) continue;
+        }
+        const double xs = st.b * ecell;
+        const long n = std::lround(2 * p.regionSearch / step);
+        std::vector<int> count(static_cast<std::size_t>(n + 1), 0);
+        for (const auto& q : boundary) {
+            if (q.y >= st.low - half) continue;
+            const long a = std::max(0L, std::lround((q.x - half - (xs - p.regionSearch)) / step));
+            const long b = std::min(n, std::lround((q.x + half - (xs - p.regionSearch)) / step));
+            for (long i = a; i <= b; ++i) ++count[static_cast<std::size_t>(i)];
+        }
+        // A cut goes through wall (a pier between doors), not through an opening whose outline the
+        // shadow rule dropped: every empty cell on the line below the lower top counts as 3 points.
+        for (long i = 0; i <= n; ++i) {
+            const int cx = static_cast<int>((xs - p.regionSearch + static_cast<double>(i) * step) / ecell);
+            if (cx < 0 || cx >= ec) continue;
+            for (int cy = 0; (cy + 1) * ecell <= st.low; ++cy) count[static_cast<std::size_t>(i)] += 3 * !occ[static_cast<std::size_t>(cy) * ec + cx];
+        }
+        long best = -1;
+        for (long i = 0; i <= n; ++i) {
+            const double x = xs - p.regionSearch + i * step;
+            if (x < 1.0 || x > width - 1.0 || count[static_cast<std::size_t>(i)] > 2) continue;
+            if (best < 0 || count[static_cast<std::size_t>(i)] < count[static_cast<std::size_t>(best)] ||
+                (count[static_cast<std::size_t>(i)] == count[static_cast<std::size_t>(best)] && std::abs(i - n / 2) < std::abs(best - n / 2)))
+                best = i;
+        }
+        if (best < 0) continue;
+        long a = best, b = best;
+        while (a > 0 && count[static_cast<std::size_t>(a - 1)] <= count[static_cast<std::size_t>(best)]) --a;
+        while (b < n && count[static_cast<std::size_t>(b + 1)] <= count[static_cast<std::size_t>(best)]) ++b;
+        const double x = xs - p.regionSearch + 0.5 * static_cast<double>(a + b) * step;
+        if (cuts.empty() || x - cuts.back() >= 1.0) cuts.push_back(x);
+    }
+    return cuts;
+}
+
+// Splits each region on its own (splitRegion) and gathers the regions' floors into g.
+static void splitRegions(const std::vector<glm::dvec2>& points, double width, double height, const SplitParams& p, FacadeGrid& g,
+                         const std::vector<int>& comp, const std::vector<char>& bigComp, int ec, int er, double ecell,
+                         const std::vector<glm::dvec2>& hull) {
+    std::vector<double> tops;
+    const std::vector<double> cuts = regionCuts(points, g.boundary, width, height, ecell, p, &tops);
+    std::vector<double> edges{0.0};
+    edges.insert(edges.end(), cuts.begin(), cuts.end());
+    edges.push_back(width);
+    if (edges.size() == 2) {
+        splitRegion(points, width, height, p, g, comp, bigComp, ec, er, ecell, hull);
+        FacadeRegion r;
+        r.x0 = 0.0;
+        r.x1 = width;
+        r.top = height;
+        r.floorCount = static_cast<int>(g.floors.size());
+        r.confidentFloor = g.confidentFloor;
+        r.floorLines = g.floorLines;
+        r.columnLines = g.columnLines;
+        for (FloorRow& f : g.floors) f.x1 = width;
+        g.regions.push_back(std::move(r));
+        return;
+    }
+    std::vector<double> allColumns;
+    double bestArea = -1;
+    for (std::size_t k = 0; k + 1 < edges.size(); ++k) {
+        const double xa = edges[k], xb = edges[k + 1];
+        double top = 0;
+        // Columns at least 0.4 m inside the region's cuts: the cut lies in a gap between the elements
+        // below, which need not be where the outline steps.
+        const double ia = k > 0 ? xa + 0.4 : xa, ib = k + 2 < edges.size() ? xb - 0.4 : xb;
+        for (int cx = static_cast<int>(std::ceil(ia / ecell)); cx < static_cast<int>(tops.size()) && (cx + 1) * ecell <= ib; ++cx)
+            top = std::max(top, tops[static_cast<std::size_t>(cx)]);
+        top = std::clamp(top, std::min(height, 2.0 * p.minFloorHeight), height);
+        std::vector<glm::dvec2> pts;
+        for (const auto& q : points)
+            if (q.x >= xa && q.x < xb && q.y <= top) pts.push_back({q.x - xa, q.y});
+        FacadeGrid r;
+        r.width = xb - xa;
+        r.height = top;
+        r.alpha = g.alpha;
+        r.spacing = g.spacing;
+        for (const auto& q : g.boundary)
+            if (q.x >= xa && q.x < xb && q.y <= top) r.boundary.push_back({q.x - xa, q.y});
+        if (pts.size() < 10) continue;
+        // The region's empty-cell components: the wall's, resampled at the region's cell centres.
+        const int rec = static_cast<int>(std::ceil(r.width / ecell)) + 1, rer = static_cast<int>(std::ceil(top / ecell)) + 1;
+        std::vector<int> rcomp;
+        if (!bigComp.empty()) {
+            rcomp.assign(static_cast<std::size_t>(rec) * rer, -2);
+            for (int cy = 0; cy < rer && cy < er; ++cy)
+                for (int cx = 0; cx < rec; ++cx) {
+                    const int wx = static_cast<int>((xa + (cx + 0.5) * ecell) / ecell);
+                    if (wx >= 0 && wx < ec) rcomp[static_cast<std::size_t>(cy) * rec + cx] = comp[static_cast<std::size_t>(cy) * ec + wx];
+                }
+        }
+        std::vector<glm::dvec2> rhull = hull;
+        for (auto& q : rhull) q.x -= xa;
+        splitRegion(pts, r.width, top, p, r, rcomp, bigComp, rec, rer, ecell, rhull);
+        FacadeRegion reg;
+        reg.x0 = xa;
+        reg.x1 = xb;
+        reg.top = top;
+        reg.firstFloor = static_cast<int>(g.floors.size());
+        reg.floorCount = static_cast<int>(r.floors.size());
+        reg.confidentFloor = r.confidentFloor >= 0 ? reg.firstFloor + r.confidentFloor : -1;
+        reg.floorLines = r.floorLines;
+        for (double c : r.columnLines) reg.columnLines.push_back(c + xa);
+        for (FloorRow f : r.floors) {
+            f.x0 = xa;
+            f.x1 = xb;
+            f.region = static_cast<int>(g.regions.size());
+            for (double& c : f.columnLines) c += xa;
+            for (Opening2D& o : f.openings) {
+                o.x0 += xa;
+                o.x1 += xa;
+                if (o.sourceFloor >= 0) o.sourceFloor += reg.firstFloor;
+            }
+            g.floors.push_back(std::move(f));
+        }
+        allColumns.insert(allColumns.end(), reg.columnLines.begin(), reg.columnLines.end());
+        if (k > 0) allColumns.push_back(xa);
+        const double area = r.width * top;
+        if (area > bestArea) {
+            bestArea = area;
+            g.floorLines = reg.floorLines;
+            g.confidentFloor = reg.confidentFloor;
+            g.functions = r.functions;
+            g.functions.x0 += xa;
+        }
+        g.ms.horizontal += r.ms.horizontal;
+        g.ms.vertical += r.ms.vertical;
+        g.ms.confidence += r.ms.confidence;
+        g.regions.push_back(std::move(reg));
+    }
+    std::sort(allColumns.begin(), allColumns.end());
+    g.columnLines = allColumns;
+}
+
+FacadeGrid splitFacade(const std::vector<glm::dvec2>& points, double width, double height, const SplitParams& p) {
+    if (!(p.h > 0) || !(p.w > 0) || !(p.sampleStep > 0) || !(p.gridCell > 0) || p.alpha < 0 || p.hullDistance < 0)
+        throw InvalidArgumentError("façade split: h, w, the sample step and the grid cell must be positive, alpha and d not negative");
+    if (!(width > 0) || !(height > 0)) throw InvalidArgumentError("façade split: the wall rectangle is empty");
+    if (points.size() < 10) throw InvalidArgumentError("façade split: the wall has only " + std::to_string(points.size()) + " points");
+    FacadeGrid g;
+    g.width = width;
+    g.height = height;
+
+    // ---- boundary points (alpha shape minus those near the convex hull) ----
+    auto t = Clock::now();
+    g.spacing = estimateSpacing(points);
+    // The default alpha also covers the sparsest well-scanned part of the wall (issue 11): a street
+    // scan's spacing grows with height (0.05 m at the ground, 0.13 m at 22 m on the tall-ground
+    // building: sparse 10 % at 0.12 m, 1.9 × the mean), and an alpha of 2 × the MEAN spacing opens
+    // false holes all over the upper floors, whose outlines then fill F(L_V) with ones.
+    // Only where the density really varies (the sparse 10 % over 1.5 × the mean): elsewhere the mean
+    // speaks for the wall, and a larger alpha would only blunt the outlines.
+    const double sparse = p.alpha > 0 ? 0.0 : sparseSpacing(points);
+    g.alpha = p.alpha > 0 ? p.alpha : std::max({0.1, 2.0 * g.spacing, sparse > 1.5 * g.spacing ? 2.0 * sparse : 0.0});
+    // One point per alpha/2 cell: the alpha disc cannot slip between such points, so the holes the
+    // alpha shape sees are unchanged, while dense scans (4.7 M points) shrink to what the wall area
+    // needs — the Delaunay triangulation dominates otherwise.
+    std::vector<glm::dvec2> thin;
+    {
+        const double cell = g.alpha / 2;
+        double x0 = std::numeric_limits<double>::max(), y0 = x0, x1 = -x0, y1 = -x0;
+        for (const auto& q : points) {
+            x0 = std::min(x0, q.x);
+            y0 = std::min(y0, q.y);
+            x1 = std::max(x1, q.x);
+            y1 = std::max(y1, q.y);
+        }
+        const std::size_t cols = static_cast<std::size_t>((x1 - x0) / cell) + 1, rows = static_cast<std::size_t>((y1 - y0) / cell) + 1;
+        if (cols * rows < 64u * 1024 * 1024) {
+            std::vector<std::uint8_t> taken(cols * rows, 0);
+            for (const auto& q : points) {
+                const std::size_t k = static_cast<std::size_t>((q.y - y0) / cell) * cols + static_cast<std::size_t>((q.x - x0) / cell);
+                if (!taken[k]) {
+                    taken[k] = 1;
+                    // A tiny deterministic jitter (1e-3 of a cell): scanners sample on regular angular
+                    // grids, and co-circular points send the Delaunay predicates to exact arithmetic.
+                    const std::uint64_t hsh = (k + 1) * 0x9E3779B97F4A7C15ull;
+                    const double jx = (static_cast<double>(hsh >> 40) / 16777216.0 - 0.5) * 1e-3 * cell;
+                    const double jy = (static_cast<double>((hsh >> 16) & 0xFFFFFF) / 16777216.0 - 0.5) * 1e-3 * cell;
+                    thin.push_back({q.x + jx, q.y + jy});
+                }
+            }
+        } else {
+            thin = points;
+        }
+    }
+    const std::vector<std::uint32_t> bidx = alphaShapeBoundary(thin, g.alpha);
+    const std::vector<glm::dvec2> hull = convexHull(thin);
+    // Occlusion shadows: 4-connected empty cells (cell = 2 alpha: the alpha shape sees no hole much
+    // smaller, and at ~16 points per cell neither random gaps nor the scan-line pattern of a solid
+    // wall leave empty cells) forming a region larger than maxHoleArea, or touching the wall
+    // rectangle's border (outside the scanned wall).
+    const double ecell = 2.0 * g.alpha;
+    const int ec = static_cast<int>(std::ceil(width / ecell)) + 1, er = static_cast<int>(std::ceil(height / ecell)) + 1;
+    std::vector<int> comp(static_cast<std::size_t>(ec) * er, -1);  // -2 occupied, else component id
+    std::vector<char> bigComp;
+    if (p.maxHoleArea > 0) {
+        for (const auto& q : points) {
+            const int cx = static_cast<int>(q.x / ecell), cy = static_cast<int>(q.y / ecell);
+            if (cx >= 0 && cy >= 0 && cx < ec && cy < er) comp[static_cast<std::size_t>(cy) * ec + cx] = -2;
+        }
+        std::vector<int> stack;
+        for (int start = 0; start < ec * er; ++start) {
+            if (comp[start] != -1) continue;
+            const int id = static_cast<int>(bigComp.size());
+            bool border = false;
+            long cells = 0;
+            stack.assign(1, start);
+            comp[start] = id;
+            while (!stack.empty()) {
+                const int k = stack.back();
+                stack.pop_back();
+                ++cells;
+                const int x = k % ec, y = k / ec;
+                // With groundOpenings a region reaching only the bottom edge is judged by its area.
+                border = border || x == 0 || x == ec - 1 || y == er - 1 || (y == 0 && !p.groundOpenings);
+                const int nb[4][2] = {{x - 1, y}, {x + 1, y}, {x, y - 1}, {x, y + 1}};
+                for (const auto& n : nb) {
+                    if (n[0] < 0 || n[1] < 0 || n[0] >= ec || n[1] >= er) continue;
+                    const int kk = n[1] * ec + n[0];
+                    if (comp[kk] == -1) {
+                        comp[kk] = id;
+                        stack.push_back(kk);
+                    }
+                }
+            }
+            bigComp.push_back(border || static_cast<double>(cells) * ecell * ecell > p.maxHoleArea);
+        }
+    }
+    auto nearShadow = [&](const glm::dvec2& q) {
+        if (bigComp.empty()) return false;
+        const int cx = static_cast<int>(q.x / ecell), cy = static_cast<int>(q.y / ecell);
+        for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+                const int x = cx + dx, y = cy + dy;
+                if (x < 0 || y < 0 || x >= ec || y >= er) continue;
+                const int c = comp[static_cast<std::size_t>(y) * ec + x];
+                if (c >= 0 && bigComp[c]) return true;
+            }
+        return false;
+    };
+    for (std::uint32_t i : bidx) {
+        const glm::dvec2& q = thin[i];
+        if (nearShadow(q)) continue;
+        double d = std::numeric_limits<double>::max();
+        for (std::size_t k = 0; k < hull.size(); ++k) d = std::min(d, segmentDistance(q, hull[k], hull[(k + 1) % hull.size()]));
+        if (d > p.hullDistance) g.boundary.push_back(q);
+    }
+    g.ms.boundary = msSince(t);
+
+    splitRegions(points, width, height, p, g, comp, bigComp, ec, er, ecell, hull);
     return g;
 }
 

@@ -6,6 +6,12 @@
 // Conf = Sim + Coverage (Eq. 3, mutual information of 5 cm occupancy grids, Eq. 4), floor
 // replication and the façade grid FG with ground-/top-floor flags.
 //
+// Regions (an extension, issue 11): a wall whose outline is stepped or gabled (its top steps by at
+// least SplitParams::regionStep somewhere, NUIST's shop houses) is first cut vertically where the
+// step is, at a gap between elements, and each region [x0, x1] × [0, top] is split as above on its own
+// points: its own floor lines, confident floor, column lines and replication. The paper's grid is the
+// one-region case. The shape tree is regions → floors → tiles (FacadeGrid::tiles lists the leaves).
+//
 // All coordinates are metres in the wall's 2-D frame (wall_mapping.h): x along the wall from the
 // face's left edge, y up from its bottom edge; the face rectangle is [0, width] × [0, height].
 
@@ -20,7 +26,7 @@ namespace fenestra::lidar {
 struct SplitParams {
     double h = 2.0;          // Eq. 1 weight window (metres between adjacent elements vertically)
     double w = 0.3;          // Eq. 2 window (metres between adjacent elements horizontally)
-    double alpha = 0.0;      // alpha-shape radius in metres; 0 = from the point spacing (2 × spacing, ≥ 0.1)
+    double alpha = 0.0;      // alpha-shape radius in metres; 0 = max(0.1, 2 × spacing, 2 × sparseSpacing when that is > 1.5 × spacing)
     double hullDistance = 0.5;    // d: boundary points this close to the convex hull are dropped
     /// Empty regions larger than this (m²) are occlusion shadows (trees, cars), not openings: their
     /// outline points are dropped too, so they neither make floor lines nor column lines (an
@@ -68,12 +74,28 @@ struct SplitParams {
     /// opening down to the ground (a door, a shop entrance), not outside the wall: its outline counts.
     /// false: any region touching the wall rectangle's border is outside (shadow).
     bool groundOpenings = false;
+    /// Regions (see the header comment): cut the wall where the top of its outline steps by at least
+    /// this much (metres) between the 0.8 m on either side; 0 = one region (the paper).
+    double regionStep = 2.0;
+    /// A region cut must find a vertical gap of the boundary points (at most 2 within ±w/2 below the
+    /// lower top) within this distance of the step (metres); otherwise the step is not cut.
+    double regionSearch = 1.2;
+    /// Replication only with evidence: a floor (or an occluded tile) is filled from the confident
+    /// floor only when its own visible part shows openings, or when it has no points at all; a band
+    /// whose visible part is blank wall (a windowless ground floor, a shop band) is never filled.
+    /// false: the paper's size rule alone.
+    bool replicateNeedsEvidence = true;
+    /// A blank band at the bottom of a region (no boundary point below its lowest floor line, a
+    /// windowless ground floor): that line goes as far below the lowest row as the other floor lines lie
+    /// below theirs, instead of the middle of F(L_H)'s flat stretch. false = the plain minimum.
+    bool blankBottomLine = true;
 };
 
 /// A detected opening (window or door) of a tile: the bounding box of the tile's boundary cluster.
 struct Opening2D {
     double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-    bool replicated = false;  // copied from the confident floor
+    bool replicated = false;  // copied from the confident floor (or implied by its row / column)
+    int sourceFloor = -1;     // replicated: the floor whose opening was copied (index into FacadeGrid::floors)
 };
 
 enum class FloorKind { Ground, Regular, Top };
@@ -90,6 +112,26 @@ struct FloorRow {
     int replicatedTiles = 0;  // tiles of a kept floor replaced by the confident floor's (tile-level rule)
     FloorKind kind = FloorKind::Regular;
     std::vector<Opening2D> openings;  // per tile (column), when the tile holds one
+    double x0 = 0.0, x1 = 0.0;        // the floor's extent along the wall (its region's)
+    int region = 0;                   // index into FacadeGrid::regions
+    /// Why the floor was or was not replicated (one line for reports and the split-functions panel).
+    std::string replication;
+};
+
+/// A region of the wall (see the header comment): [x0, x1] × [0, top], its floors
+/// FacadeGrid::floors[firstFloor, firstFloor + floorCount).
+struct FacadeRegion {
+    double x0 = 0.0, x1 = 0.0, top = 0.0;
+    int firstFloor = 0, floorCount = 0;
+    int confidentFloor = -1;  // index into FacadeGrid::floors, −1 when none
+    std::vector<double> floorLines, columnLines;
+};
+
+/// A leaf tile: [u0, u1] × [v0, v1] in wall metres, of floor `floor` (index into FacadeGrid::floors),
+/// tile `column` on that floor (0 = left of its first column line), in region `region`.
+struct FacadeTile {
+    double u0 = 0, v0 = 0, u1 = 0, v1 = 0;
+    int region = 0, floor = 0, column = 0;
 };
 
 /// The splitting functions as sampled, for plots (Fig. 5 d/f).
@@ -105,16 +147,26 @@ struct FacadeGrid {
     double width = 0.0, height = 0.0;
     double alpha = 0.0;     // used
     double spacing = 0.0;   // estimated point spacing, metres
-    std::vector<double> floorLines;    // interior horizontal split lines, bottom to top
-    std::vector<double> columnLines;   // of the most confident floor
-    int confidentFloor = -1;
+    std::vector<double> floorLines;    // interior horizontal split lines, bottom to top (of the largest region)
+    std::vector<double> columnLines;   // of the most confident floor of each region, and the region cuts
+    int confidentFloor = -1;           // of the largest region
+    std::vector<FacadeRegion> regions; // left to right; one region [0, width] × [0, height] unless cut
     std::vector<FloorRow> floors;      // bottom to top
     std::vector<glm::dvec2> boundary;  // interior boundary points (after the hull-distance rule)
     SplitFunctions functions;
     struct Ms {
         double boundary = 0, horizontal = 0, vertical = 0, confidence = 0;
     } ms;
+    /// Every leaf tile, region by region, floors bottom to top, tiles left to right.
+    std::vector<FacadeTile> tiles() const;
 };
+
+/// Which leaf tile (index into grid.tiles()) holds each element box (wall metres): the tile holding
+/// the box's centre, −1 when none does.
+std::vector<int> tilesOfElements(const FacadeGrid& grid, const std::vector<Opening2D>& elements);
+/// How many of the element boxes are alone in their tile: no other element's centre in the same tile
+/// and at least `inside` of the box's area within it.
+int elementsAloneInTiles(const FacadeGrid& grid, const std::vector<Opening2D>& elements, double inside = 0.6);
 
 /// Splits one wall. `points` are the wall's 2-D points, `width` × `height` the face rectangle.
 /// Throws InvalidArgumentError for bad parameters or fewer than 10 points.
@@ -124,6 +176,9 @@ FacadeGrid splitFacade(const std::vector<glm::dvec2>& points, double width, doub
 
 /// Point spacing: sqrt(occupied area / points) on a 0.25 m grid.
 double estimateSpacing(const std::vector<glm::dvec2>& points);
+/// The `quantile` of the local spacing 1/sqrt(points per m²) over the 1 m cells wholly covered by
+/// points (all sixteen 0.25 m sub-cells occupied); estimateSpacing when fewer than 10 such cells.
+double sparseSpacing(const std::vector<glm::dvec2>& points, double quantile = 0.9);
 /// Eq. 1 sampled every `step` from y0 over `count` samples.
 std::vector<double> horizontalSplittingFunction(const std::vector<double>& ys, double h, double y0, double step, std::size_t count);
 /// Eq. 2 sampled every `step` from x0 over `count` samples.

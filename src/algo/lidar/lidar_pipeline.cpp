@@ -75,8 +75,19 @@ nlohmann::json pipelineToJson(const PipelineResult& result, const glm::dvec3& wo
                               {"replicated", row.replicated},
                               {"replicated_tiles", row.replicatedTiles},
                               {"kind", toString(row.kind)},
+                              {"x0", row.x0},
+                              {"x1", row.x1},
+                              {"region", row.region},
+                              {"replication", row.replication},
                               {"openings", openings}});
         }
+        nlohmann::json tiles = nlohmann::json::array();
+        for (const FacadeTile& t : g.tiles())
+            tiles.push_back({{"u0", t.u0}, {"v0", t.v0}, {"u1", t.u1}, {"v1", t.v1}, {"region", t.region}, {"floor", t.floor}, {"column", t.column}});
+        nlohmann::json regions = nlohmann::json::array();
+        for (const FacadeRegion& r : g.regions)
+            regions.push_back({{"x0", r.x0}, {"x1", r.x1}, {"top", r.top}, {"floor_lines", r.floorLines}, {"column_lines", r.columnLines},
+                               {"confident_floor", r.confidentFloor}, {"first_floor", r.firstFloor}, {"floors", r.floorCount}});
         walls.push_back({{"frame", {{"origin", vec(worldOrigin + f.origin)}, {"u", vec(f.u)}, {"v", vec(f.v)}, {"normal", vec(f.normal)}}},
                          {"width", f.width},
                          {"height", f.height},
@@ -91,7 +102,9 @@ nlohmann::json pipelineToJson(const PipelineResult& result, const glm::dvec3& wo
                          {"floor_lines", g.floorLines},
                          {"column_lines", g.columnLines},
                          {"confident_floor", g.confidentFloor},
-                         {"floors", floors}});
+                         {"floors", floors},
+                         {"regions", regions},
+                         {"tiles", tiles}});
     }
     nlohmann::json ms = nlohmann::json::object();
     for (const auto& [k, v] : result.ms) ms[k] = v;

@@ -41,8 +41,11 @@ struct PipelineResult {
 PipelineResult runFacadeSplit(const PointCloud& cloud, const std::optional<Mesh>& mesh, const PipelineParams& params);
 
 /// The CLI's JSON: {"walls": [{"frame": {"origin","u","v","normal"}, "width","height","floor_lines",
-/// "column_lines","floors": [{"bottom","top","column_lines","confidence","replicated","kind",...}],...}],
-/// "ms": {...}}. Frame vectors in WORLD coordinates (cloud.origin added).
+/// "column_lines","floors": [{"bottom","top","column_lines","confidence","replicated","kind","x0","x1",
+/// "region","replication",...}], "regions": [{"x0","x1","top","floor_lines","column_lines",
+/// "confident_floor","first_floor","floors"}], "tiles": [{"u0","v0","u1","v1","region","floor","column"}],
+/// ...}], "ms": {...}}. Frame vectors in WORLD coordinates (cloud.origin added); tiles, regions and
+/// lines in wall metres (u along frame.u from frame.origin, v along frame.v).
 nlohmann::json pipelineToJson(const PipelineResult& result, const glm::dvec3& worldOrigin);
 
 }  // namespace fenestra::lidar

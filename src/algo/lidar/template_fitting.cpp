@@ -351,11 +351,34 @@ std::vector<TemplatePlacement> fitTemplates(const FacadeGrid& grid, const std::v
 
     for (const Cell& c : cells) {
         const TemplatePlacement tp = placementOf(c);
-        if (c.floor == grid.confidentFloor) confident.push_back({c.column, {tp, *c.opening}});
+        // A cluster no template explains (a tree trunk's shadow, a door without a door template) is
+        // no element: nothing is placed, and nothing is copied from it.
+        if (params.maxAlignmentError >= 0 && tp.alignmentError > params.maxAlignmentError) continue;
+        confident.push_back({c.floor * 100000 + c.column, {tp, *c.opening}});
         out.push_back(tp);
     }
     for (const Pending& r : replicated) {
-        const auto it = std::find_if(confident.begin(), confident.end(), [&](const auto& c) { return c.first == r.column; });
+        // The source: the floor the split copied the opening from (its region's confident floor when
+        // it did not say), same column.
+        const FloorRow& rf = grid.floors[static_cast<std::size_t>(r.floor)];
+        int source = r.opening->sourceFloor;
+        if (source < 0) source = rf.region >= 0 && static_cast<std::size_t>(rf.region) < grid.regions.size() ? grid.regions[static_cast<std::size_t>(rf.region)].confidentFloor : grid.confidentFloor;
+        if (source < 0) source = grid.confidentFloor;
+        const int sourceColumn = source >= 0 ? tileOf(grid.floors[static_cast<std::size_t>(source)], 0.5 * (r.opening->x0 + r.opening->x1)) : r.column;
+        auto it = std::find_if(confident.begin(), confident.end(), [&](const auto& c) { return c.first == source * 100000 + sourceColumn; });
+        if (it == confident.end() && source == r.floor) {
+            // Implied along its own row: the nearest fitted element of the same floor, translated.
+            double best = std::numeric_limits<double>::max();
+            const double cx = 0.5 * (r.opening->x0 + r.opening->x1);
+            for (auto c = confident.begin(); c != confident.end(); ++c) {
+                if (c->first / 100000 != source) continue;
+                const double d = std::abs(0.5 * (c->second.second.x0 + c->second.second.x1) - cx);
+                if (d < best) {
+                    best = d;
+                    it = c;
+                }
+            }
+        }
         TemplatePlacement tp;
         if (it == confident.end()) {
             tp = placementOf(fitCell(r.floor, r.column, *r.opening));  // nothing to copy: fit what the split replicated (per cell)

@@ -75,6 +75,10 @@ struct FittingParams {
     TemplateChoice choice = TemplateChoice::SizeGroups;
     double groupSizeTolerance = 0.2;   // metres; the 3 window types of the tests differ by >= 0.6 m
     double groupColumnTolerance = 0.3; // metres
+    /// A fitted (non-replicated) cell whose chosen template's AE (Eq. 6) exceeds this gets no placement:
+    /// no template explains its cluster (issue 11: a tree trunk's shadow in a blank ground floor took
+    /// the smallest template). True windows fit at AE 0.02–0.2 (docs/template_fitting.md). −1 = off.
+    double maxAlignmentError = 0.5;
 };
 
 /// One assigned template.
@@ -103,7 +107,7 @@ struct FitScore {
 };
 
 /// Fits every opening of `grid` (floors[].openings). Openings that were not replicated are fitted
-/// against their cluster; replicated ones (occluded floors or tiles) take the placement of the
+/// against their cluster (and dropped when the best AE exceeds maxAlignmentError); replicated ones (occluded floors or tiles) take the placement of the
 /// confident floor's opening in the same column, translated by the difference of the opening
 /// centres (fitted directly when there is none). Tiles without an opening get nothing. Sorted by
 /// (floor, column). Throws InvalidArgumentError for no templates, an invalid template (validate),

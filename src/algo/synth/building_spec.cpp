@@ -133,7 +133,7 @@ public:
     }
 
     WallSpec wall(const json& j, const std::string& field) const {
-        requireObject(j, field, {"grid", "windows", "doors", "balconies"});
+        requireObject(j, field, {"grid", "windows", "doors", "balconies", "cutouts"});
         WallSpec w;
         if (auto it = j.find("grid"); it != j.end()) {
             const std::string g = join(field, "grid");
@@ -157,6 +157,12 @@ public:
         if (const json* a = array(j, field, "balconies"))
             for (std::size_t i = 0; i < a->size(); ++i)
                 w.balconies.push_back(balcony((*a)[i], join(field, "balconies") + "[" + std::to_string(i) + "]"));
+        if (const json* a = array(j, field, "cutouts"))
+            for (std::size_t i = 0; i < a->size(); ++i) {
+                const std::string f = join(field, "cutouts") + "[" + std::to_string(i) + "]";
+                const Opening o = opening((*a)[i], f, false);
+                w.cutouts.push_back({o.u, o.v, o.width, o.height});
+            }
         return w;
     }
 
@@ -334,6 +340,67 @@ BuildingSpec defaultBuilding() {
     return b;
 }
 
+BuildingSpec tallGroundFloorBuilding() {
+    BuildingSpec b;
+    b.name = "tall-ground";
+    b.width = 30.0;
+    b.depth = 12.0;
+    b.floorHeights = {6.6, 3.2, 3.2, 3.2, 3.2, 3.2};
+    b.parapet = 0.6;
+    b.glass = GlassMode::Open;
+    b.walls[0].grid = {10, 1.3, 1.8, 0.7, 0.25, {1, 2, 3, 4, 5}, {}};
+    b.walls[1].grid = {3, 1.2, 1.6, 0.8, 0.2, {1, 2, 3, 4, 5}, {}};
+    b.walls[2].grid = {10, 1.2, 1.6, 0.8, 0.2, {1, 2, 3, 4, 5}, {}};
+    b.walls[3].grid = {3, 1.2, 1.6, 0.8, 0.2, {1, 2, 3, 4, 5}, {}};
+    return b;
+}
+
+BuildingSpec gabledShopsBuilding() {
+    BuildingSpec b;
+    b.name = "gabled-shops";
+    b.width = 24.0;
+    b.depth = 10.0;
+    b.floorHeights = {4.0, 3.2, 3.2, 3.0};
+    b.parapet = 0.0;
+    b.glass = GlassMode::Open;
+    WallSpec& front = b.walls[0];
+    front.grid = {8, 1.2, 1.6, 0.8, 0.25, {1, 2, 3}, {}};
+    const double pitch = 3.0;
+    for (int c = 0; c < 8; ++c) {
+        Opening o;
+        o.floor = 0;
+        o.column = c;
+        if (c == 0 || c == 3 || c == 4 || c == 7) {  // shop doors down to the ground
+            o.u = (c + 0.5) * pitch - 0.6;
+            o.v = 0.0;
+            o.width = 1.2;
+            o.height = 2.5;
+            o.depth = 0.3;
+            front.doors.push_back(o);
+        } else {  // shop windows
+            o.u = (c + 0.5) * pitch - 1.1;
+            o.v = 0.6;
+            o.width = 2.2;
+            o.height = 2.4;
+            o.depth = 0.15;
+            front.windows.push_back(o);
+        }
+    }
+    // A two-storey house on the left, the gable of three storeys in the middle, a set-back on the right.
+    front.cutouts = {{0.0, 7.2, 9.0, 6.2}, {15.0, 10.4, 9.0, 3.0}};
+    b.walls[1].grid = {2, 1.2, 1.6, 0.8, 0.2, {1, 2}, {}};
+    b.walls[2].grid = {8, 1.2, 1.6, 0.8, 0.2, {1, 2}, {}};
+    b.walls[3].grid = {2, 1.2, 1.6, 0.8, 0.2, {1}, {}};
+    return b;
+}
+
+BuildingSpec namedBuilding(const std::string& name) {
+    if (name == "default") return defaultBuilding();
+    if (name == "tall-ground") return tallGroundFloorBuilding();
+    if (name == "gabled-shops") return gabledShopsBuilding();
+    throw InvalidArgumentError("building '" + name + "': expected default, tall-ground or gabled-shops");
+}
+
 std::vector<WallSpec> expandedWalls(const BuildingSpec& spec) {
     const std::vector<double> lines = spec.floorLines();
     std::vector<WallSpec> out;
@@ -376,7 +443,15 @@ std::vector<WallSpec> expandedWalls(const BuildingSpec& spec) {
                 }
             }
         }
+        // Grid windows in a cutout are not built: the outline decides where the grid has windows.
+        auto inCutout = [&](const Opening& o) {
+            for (const Cutout& c : in.cutouts)
+                if (o.u < c.u + c.width && c.u < o.u + o.width && o.v < c.v + c.height && c.v < o.v + o.height) return true;
+            return false;
+        };
+        e.windows.erase(std::remove_if(e.windows.begin(), e.windows.end(), inCutout), e.windows.end());
         e.windows.insert(e.windows.end(), in.windows.begin(), in.windows.end());
+        e.cutouts = in.cutouts;
         e.doors = in.doors;
         e.balconies = in.balconies;
         e.grid = in.grid;
@@ -434,6 +509,18 @@ void validate(const BuildingSpec& spec, const std::string& source) {
         for (std::size_t a = 0; a < all.size(); ++a)
             for (std::size_t b = a + 1; b < all.size(); ++b)
                 if (overlaps(*all[a].first, *all[b].first)) fail(all[b].second, "overlaps " + all[a].second);
+        for (std::size_t c = 0; c < walls[w].cutouts.size(); ++c) {
+            const Cutout& k = walls[w].cutouts[c];
+            const std::string field = wallField + ".cutouts[" + std::to_string(c) + "]";
+            if (!(k.width > 0.0) || !(k.height > 0.0)) fail(field, "width and height must be > 0");
+            Opening box;
+            box.u = k.u;
+            box.v = k.v;
+            box.width = k.width;
+            box.height = k.height;
+            for (const auto& [o, of] : all)
+                if (overlaps(*o, box)) fail(of, "overlaps " + field + " (no wall there)");
+        }
         for (std::size_t i = 0; i < walls[w].balconies.size(); ++i) {
             const Balcony& b = walls[w].balconies[i];
             const std::string field = wallField + ".balconies[" + std::to_string(i) + "]";
@@ -508,6 +595,10 @@ std::string buildingSpecToJson(const BuildingSpec& spec) {
         if (!ws.doors.empty()) {
             wj["doors"] = json::array();
             for (const auto& o : ws.doors) wj["doors"].push_back(openingJson(o));
+        }
+        if (!ws.cutouts.empty()) {
+            wj["cutouts"] = json::array();
+            for (const auto& c : ws.cutouts) wj["cutouts"].push_back({{"u", c.u}, {"v", c.v}, {"width", c.width}, {"height", c.height}});
         }
         if (!ws.balconies.empty()) {
             wj["balconies"] = json::array();

@@ -57,8 +57,16 @@ struct WindowGrid {
     std::vector<int> skipColumns;  // tiles left blank (for doors, blank fields)
 };
 
+/// A part of the wall rectangle that is not wall (wall coordinates, lower-left corner, metres): the sky
+/// beside a stepped gable, a set-back's missing upper storey. Rays pass through it and give no return;
+/// grid windows overlapping it are not built (explicit openings must not overlap it).
+struct Cutout {
+    double u = 0.0, v = 0.0, width = 0.0, height = 0.0;
+};
+
 struct WallSpec {
     WindowGrid grid;  // columns == 0: no grid
+    std::vector<Cutout> cutouts;  // the wall's outline: rectangle minus these
     std::vector<Opening> windows;
     std::vector<Opening> doors;  // doors are always opaque panels at their depth; v is normally 0
     std::vector<Balcony> balconies;
@@ -123,6 +131,16 @@ struct BuildingSpec {
 /// The default building: 24 × 12 m, a 4 m ground floor and four 3.2 m upper floors, 0.6 m parapet;
 /// a 6-column front with shop windows, a door and balconies, windows on the sides and the back.
 BuildingSpec defaultBuilding();
+
+/// Issue 11's street cases. "tall-ground": 30 × 12 m, a windowless 6.6 m ground floor under five rows
+/// of ten 1.3 × 1.8 m windows (3 m pitch). "gabled-shops": 24 × 10 m, a shop front of doors down to the
+/// ground and shop windows, a two-storey house on the left (wall cut out above 7.2 m for u < 9 m), a
+/// three-storey gable in the middle and a set-back on the right (cut out above 10.4 m for u > 15 m),
+/// 1.2 × 1.6 m windows on a 3 m pitch wherever there is wall.
+BuildingSpec tallGroundFloorBuilding();
+BuildingSpec gabledShopsBuilding();
+/// "default", "tall-ground" or "gabled-shops"; throws InvalidArgumentError naming the others.
+BuildingSpec namedBuilding(const std::string& name);
 
 /// The spec's walls with grids expanded into windows (grid windows first, then explicit ones).
 /// Throws InvalidArgumentError when a grid does not fit its wall.

@@ -236,6 +236,11 @@ bool SynthScene::castBuilding(const glm::dvec3& o, const glm::dvec3& d, double t
     const WallFrame& f = m_frames[wall];
     const glm::dvec3 p = o + t * d;
     const double u = glm::dot(p - f.origin, f.u), v = p.z;
+    for (const Cutout& c : m_walls[static_cast<std::size_t>(wall)].cutouts)
+        if (u >= c.u && u < c.u + c.width && v >= c.v && v < c.v + c.height) {
+            dropped = true;  // no wall there (beside a gable, above a set-back): nothing is recorded
+            return false;
+        }
     const Recess* r = findRecess(wall, u, v);
     if (!r) {
         hit = {t, SurfaceClass::Wall, wall, -1, f.normal};

@@ -1,0 +1,362 @@
+// Issue 11: does the façade split give every element its own tile, and does enhance place exactly the
+// true windows? Per wall: labelled elements, leaf tiles, elements alone in their tile, detected openings
+// that match no element (phantoms), floor- and column-line RMSD against the truth lines (midway between
+// adjacent element rows / columns, each truth line matched to our nearest within 0.5 m), and for the
+// enhance cases the placements within 0.1 m of a true window with the right template.
+//
+// Every case runs twice in the same run: "paper" = the split as before issue 11 (one rectangular region,
+// replication by the 70 % size rule alone, the blank ground floor's line at F(L_H)'s flat middle) and
+// "now" = the defaults. Cases (docs/lidar_facade_split.md says which were tuned on and which held out):
+//   NUIST buildings 1-2 (wall_1.txt, labelled windows_*/door_*), SA-GIBBS face3 + gt/window_03.txt,
+//   SA-GIBBS original_facade_01 (no labels: tiles and openings only), the synthetic "tall-ground" and
+//   "gabled-shops" buildings at 0 / 25 / 40 % occlusion (fenestra-cli synth --building …), and the bundled
+//   sample (assets/scans, what scripts/run.sh enhances).
+//
+//   taskset -c 0 build/bench/bench_lidar_tiles [--quick]      (--quick: real walls only)
+
+#include "algo/lidar/enhance_pipeline.h"
+#include "algo/lidar/lidar_pipeline.h"
+#include "algo/synth/building_spec.h"
+#include "algo/synth/ground_truth.h"
+#include "bench_scenes.h"
+#include "io/mesh_io.h"
+#include "io/offc_io.h"
+#include "io/point_cloud_io.h"
+#include "model/coded_mesh.h"
+
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <string>
+
+using namespace fenestra;
+using namespace fenestra::lidar;
+using namespace fenestra::bench;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Box {
+    double x0, y0, x1, y1;
+    std::string kind;  // "window" / "door", or a template size for the synthetic truth
+};
+
+double pct(std::vector<double> v, double q) {
+    const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5));
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(i), v.end());
+    return v[i];
+}
+
+std::vector<double> gapLines(std::vector<std::pair<double, double>> iv) {
+    std::sort(iv.begin(), iv.end());
+    std::vector<std::pair<double, double>> merged;
+    for (const auto& i : iv) {
+        if (!merged.empty() && i.first <= merged.back().second) merged.back().second = std::max(merged.back().second, i.second);
+        else merged.push_back(i);
+    }
+    std::vector<double> out;
+    for (std::size_t k = 0; k + 1 < merged.size(); ++k) out.push_back(0.5 * (merged[k].second + merged[k + 1].first));
+    return out;
+}
+
+double nearestRmsd(const std::vector<double>& ours, const std::vector<double>& truth, int& matched) {
+    double s = 0;
+    matched = 0;
+    for (double t : truth) {
+        double best = 1e9;
+        for (double o : ours) best = std::min(best, std::abs(o - t));
+        if (best < 0.5) {
+            ++matched;
+            s += best * best;
+        }
+    }
+    return matched ? std::sqrt(s / matched) : 0.0;
+}
+
+struct Row {
+    std::string name, mode;
+    std::size_t elements = 0, tiles = 0, regions = 0;
+    int alone = -1, phantoms = 0;
+    int floorsMatched = 0, floorsTruth = 0, colsMatched = 0, colsTruth = 0;
+    double floorRmsd = 0, colRmsd = 0;
+    int placed = -1, right = 0, off = 0;  // enhance
+};
+
+std::vector<Row> rows;
+
+SplitParams paperSplit() {
+    SplitParams p;
+    p.regionStep = 0.0;
+    p.replicateNeedsEvidence = false;
+    p.blankBottomLine = false;
+    return p;
+}
+
+// The split metrics of one wall against boxes in its frame (truth lines from the boxes unless given).
+void splitMetrics(Row& r, const FacadeGrid& g, const std::vector<Box>& boxes, const std::vector<double>* tf = nullptr,
+                  const std::vector<double>* tc = nullptr) {
+    r.tiles = g.tiles().size();
+    r.regions = g.regions.size();
+    r.elements = boxes.size();
+    std::vector<Opening2D> el;
+    std::vector<std::pair<double, double>> xi, yi;
+    for (const Box& b : boxes) {
+        el.push_back({b.x0, b.y0, b.x1, b.y1, false, -1});
+        xi.push_back({b.x0, b.x1});
+        yi.push_back({b.y0, b.y1});
+    }
+    if (!boxes.empty()) r.alone = elementsAloneInTiles(g, el);
+    for (const FloorRow& f : g.floors)
+        for (const Opening2D& o : f.openings) {
+            const double cx = 0.5 * (o.x0 + o.x1), cy = 0.5 * (o.y0 + o.y1);
+            bool hit = false;
+            for (const Box& b : boxes) hit = hit || (cx >= b.x0 - 0.3 && cx <= b.x1 + 0.3 && cy >= b.y0 - 0.3 && cy <= b.y1 + 0.3);
+            r.phantoms += !hit && !boxes.empty();
+        }
+    const std::vector<double> tfl = tf ? *tf : gapLines(yi), tcl = tc ? *tc : gapLines(xi);
+    std::vector<double> floorLines;
+    for (const FacadeRegion& reg : g.regions) floorLines.insert(floorLines.end(), reg.floorLines.begin(), reg.floorLines.end());
+    r.floorRmsd = nearestRmsd(floorLines, tfl, r.floorsMatched);
+    r.colRmsd = nearestRmsd(g.columnLines, tcl, r.colsMatched);
+    r.floorsTruth = static_cast<int>(tfl.size());
+    r.colsTruth = static_cast<int>(tcl.size());
+}
+
+// ---- real walls -------------------------------------------------------------------------------------
+
+void nuistCase(const std::string& b, const SplitParams& sp, const char* mode) {
+    const fs::path dir = fs::path(FENESTRA_SHARED_DATA) / "nuist" / b / "facade_1";
+    if (!fs::exists(dir / "wall_1.txt")) return;
+    const PointCloud wall = readPointCloud((dir / "wall_1.txt").string());
+    PipelineParams p;
+    p.split = sp;
+    const PipelineResult res = runFacadeSplit(wall, std::nullopt, p);
+    const WallResult& w = res.walls[0];
+    std::vector<Box> boxes;
+    for (const auto& e : fs::directory_iterator(dir)) {
+        const std::string n = e.path().filename().string();
+        if (n.rfind("windows_", 0) != 0 && n.rfind("door_", 0) != 0) continue;
+        const PointCloud o = readPointCloud(e.path().string());
+        std::vector<double> xs, ys;
+        for (std::size_t i = 0; i < o.size(); ++i) {
+            const glm::dvec2 q = w.wall.frame.project(o.world(i) - wall.origin);
+            xs.push_back(q.x);
+            ys.push_back(q.y);
+        }
+        if (xs.size() >= 10) boxes.push_back({pct(xs, 0.01), pct(ys, 0.01), pct(xs, 0.99), pct(ys, 0.99), n.substr(0, n.find('_'))});
+    }
+    Row r;
+    r.name = "NUIST " + b;
+    r.mode = mode;
+    splitMetrics(r, w.grid, boxes);
+    rows.push_back(r);
+}
+
+// SA-GIBBS: columns X Y Z …; the truth windows are the connected components (8-neighbour, 0.15 m cells
+// in the wall plane) of the ground-truth window points with at least 30 points.
+std::vector<Box> windowComponents(const PointCloud& gt, const WallResult& w, const glm::dvec3& origin) {
+    const double cell = 0.15;
+    std::map<std::pair<int, int>, int> cellOf;
+    std::vector<glm::dvec2> q;
+    for (std::size_t i = 0; i < gt.size(); ++i) q.push_back(w.wall.frame.project(gt.world(i) - origin));
+    for (std::size_t i = 0; i < q.size(); ++i) cellOf[{static_cast<int>(std::floor(q[i].x / cell)), static_cast<int>(std::floor(q[i].y / cell))}] = -1;
+    int comps = 0;
+    for (auto& [c, id] : cellOf) {
+        if (id >= 0) continue;
+        std::vector<std::pair<int, int>> st{c};
+        id = comps;
+        while (!st.empty()) {
+            const auto k = st.back();
+            st.pop_back();
+            for (int dx = -1; dx <= 1; ++dx)
+                for (int dy = -1; dy <= 1; ++dy) {
+                    auto it = cellOf.find({k.first + dx, k.second + dy});
+                    if (it != cellOf.end() && it->second < 0) {
+                        it->second = comps;
+                        st.push_back(it->first);
+                    }
+                }
+        }
+        ++comps;
+    }
+    std::vector<std::vector<double>> xs(static_cast<std::size_t>(comps)), ys(static_cast<std::size_t>(comps));
+    for (const glm::dvec2& p : q) {
+        const int id = cellOf[{static_cast<int>(std::floor(p.x / cell)), static_cast<int>(std::floor(p.y / cell))}];
+        xs[static_cast<std::size_t>(id)].push_back(p.x);
+        ys[static_cast<std::size_t>(id)].push_back(p.y);
+    }
+    std::vector<Box> out;
+    for (int k = 0; k < comps; ++k)
+        if (xs[static_cast<std::size_t>(k)].size() >= 30)
+            out.push_back({pct(xs[k], 0.01), pct(ys[k], 0.01), pct(xs[k], 0.99), pct(ys[k], 0.99), "window"});
+    return out;
+}
+
+void saGibbsCase(const std::string& file, const std::string& gtFile, const SplitParams& sp, const char* mode) {
+    const fs::path dir = fs::path(FENESTRA_SHARED_DATA) / "sa_gibbs";
+    if (!fs::exists(dir / file)) return;
+    const PointCloud wall = readPointCloud((dir / file).string());
+    PipelineParams p;
+    p.split = sp;
+    const PipelineResult res = runFacadeSplit(wall, std::nullopt, p);
+    const WallResult& w = res.walls[0];
+    std::vector<Box> boxes;
+    if (!gtFile.empty() && fs::exists(dir / gtFile)) boxes = windowComponents(readPointCloud((dir / gtFile).string()), w, wall.origin);
+    Row r;
+    r.name = "SA-GIBBS " + file.substr(0, file.find('.'));
+    r.mode = mode;
+    splitMetrics(r, w.grid, boxes);
+    if (boxes.empty()) {
+        r.alone = -1;
+        for (const FloorRow& f : w.grid.floors) r.phantoms += static_cast<int>(f.openings.size());  // openings found (no truth)
+    }
+    rows.push_back(r);
+}
+
+// ---- enhance on scans with truth.json ---------------------------------------------------------------
+
+glm::dvec3 v3(const nlohmann::json& j) { return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()}; }
+
+std::vector<Box> truthBoxes(const nlohmann::json& truth, const WallResult& w, const glm::dvec3& cloudOrigin) {
+    const auto& tw = truth["walls"][0];
+    const glm::dvec3 o = v3(tw["origin"]), u = v3(tw["u"]), v = v3(tw["v"]);
+    auto toOurs = [&](double a, double b) {
+        const glm::dvec3 p = o + a * u + b * v - (cloudOrigin + w.wall.frame.origin);
+        return glm::dvec2(glm::dot(p, w.wall.frame.u), glm::dot(p, w.wall.frame.v));
+    };
+    std::vector<Box> out;
+    for (const char* key : {"windows", "doors"})
+        for (const auto& e : tw[key]) {
+            const double a = e["u"].get<double>(), b = e["v"].get<double>(), ww = e["width"].get<double>(), hh = e["height"].get<double>();
+            const glm::dvec2 p0 = toOurs(a, b), p1 = toOurs(a + ww, b + hh);
+            char kind[64];
+            std::snprintf(kind, sizeof kind, "%s %.2fx%.2f", key, ww, hh);
+            out.push_back({std::min(p0.x, p1.x), std::min(p0.y, p1.y), std::max(p0.x, p1.x), std::max(p0.y, p1.y), kind});
+        }
+    return out;
+}
+
+std::vector<double> truthLines(const nlohmann::json& truth, const WallResult& w, const glm::dvec3& cloudOrigin, bool vertical) {
+    const auto& tw = truth["walls"][0];
+    const glm::dvec3 o = v3(tw["origin"]), u = v3(tw["u"]), v = v3(tw["v"]);
+    std::vector<double> lines;
+    if (vertical) {
+        for (double l : tw["columnLines"]) lines.push_back(glm::dot(o + l * u - (cloudOrigin + w.wall.frame.origin), w.wall.frame.u));
+    } else {
+        const auto fl = tw["floorLines"].get<std::vector<double>>();
+        for (std::size_t i = 1; i + 1 < fl.size(); ++i) lines.push_back(glm::dot(o + fl[i] * v - (cloudOrigin + w.wall.frame.origin), w.wall.frame.v));
+    }
+    return lines;
+}
+
+void enhanceCase(const std::string& name, const PointCloud& cloud, const Mesh& coarse, const nlohmann::json& truth,
+                 const std::vector<CodedPlanarMesh>& ts, const SplitParams& sp, const char* mode) {
+    EnhanceParams p;
+    p.split.split = sp;
+    const EnhanceResult res = runEnhance(cloud, coarse, ts, p);
+    const WallResult& w = res.split.walls[0];
+    const std::vector<Box> boxes = truthBoxes(truth, w, cloud.origin);
+    Row r;
+    r.name = name;
+    r.mode = mode;
+    const std::vector<double> tf = truthLines(truth, w, cloud.origin, false), tc = truthLines(truth, w, cloud.origin, true);
+    splitMetrics(r, w.grid, boxes, &tf, &tc);
+    r.placed = static_cast<int>(res.placements[0].size());
+    std::vector<char> taken(boxes.size(), 0);
+    for (const WallPlacement& wp : res.placements[0]) {
+        const auto hb = ts[static_cast<std::size_t>(wp.placement.templateIndex)].holeBounds();
+        const double x0 = wp.placement.x + hb.x0, y0 = wp.placement.y + hb.y0, x1 = wp.placement.x + hb.x1, y1 = wp.placement.y + hb.y1;
+        int best = -1;
+        double bestD = 1e9;
+        for (std::size_t i = 0; i < boxes.size(); ++i) {
+            const Box& t = boxes[i];
+            const double d = std::max({std::abs(x0 - t.x0), std::abs(y0 - t.y0), std::abs(x1 - t.x1), std::abs(y1 - t.y1)});
+            if (!taken[i] && d < bestD) {
+                bestD = d;
+                best = static_cast<int>(i);
+            }
+        }
+        const bool rightTemplate = best >= 0 && std::abs((x1 - x0) - (boxes[best].x1 - boxes[best].x0)) < 0.05 &&
+                                   std::abs((y1 - y0) - (boxes[best].y1 - boxes[best].y0)) < 0.05;
+        if (best >= 0 && bestD <= 0.1 && rightTemplate) {
+            taken[static_cast<std::size_t>(best)] = 1;
+            ++r.right;
+        } else {
+            ++r.off;
+        }
+    }
+    rows.push_back(r);
+}
+
+void syntheticCase(const synth::BuildingSpec& spec, double occlusion, const std::vector<CodedPlanarMesh>& ts, const SplitParams& sp,
+                   const char* mode) {
+    synth::SynthSettings s;
+    s.scan.targetPoints = 200000;
+    s.scan.sigma = 0.01;
+    s.scan.seed = 7;
+    s.occluders = occlusion > 0 ? synth::OccluderPreset::Paper : synth::OccluderPreset::None;
+    if (occlusion > 0) s.occlusionTarget = occlusion;
+    const synth::SynthOutput out = synth::synthesize(spec, s);
+    char name[96];
+    std::snprintf(name, sizeof name, "%s %.0f %%", spec.name.c_str(), 100 * occlusion);
+    enhanceCase(name, out.scan.cloud, out.coarse, nlohmann::json::parse(out.truthJson), ts, sp, mode);
+}
+
+const FaceCode kRecess{SculptOp::Difference, 0.25, 0.0, SculptDirection::Into};
+
+std::string fmtLines(int m, int t, double rmsd) {
+    char b[48];
+    std::snprintf(b, sizeof b, "%d/%d, %.3f", m, t, rmsd);
+    return b;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    const SplitParams paper = paperSplit(), now;
+    for (const auto& [sp, mode] : {std::pair{paper, "paper"}, std::pair{now, "now"}}) {
+        nuistCase("building_1", sp, mode);
+        nuistCase("building_2", sp, mode);
+        saGibbsCase("face3.txt", "gt/window_03.txt", sp, mode);
+        saGibbsCase("original_facade_01.txt", "", sp, mode);
+    }
+    if (!quick) {
+        const std::vector<CodedPlanarMesh> tall{rectangleTemplate("window", 1.3, 1.8, {kRecess}), rectangleTemplate("small", 0.9, 1.1, {kRecess}),
+                                                rectangleTemplate("wide", 2.4, 1.8, {kRecess})};
+        const std::vector<CodedPlanarMesh> shops{rectangleTemplate("window", 1.2, 1.6, {kRecess}), rectangleTemplate("shop", 2.2, 2.4, {kRecess}),
+                                                 rectangleTemplate("door", 1.2, 2.5, {kRecess})};
+        const std::string src = FENESTRA_SOURCE_DIR;
+        const PointCloud sample = readPointCloud(src + "/assets/scans/scan.ply");
+        const Mesh sampleMesh = readMesh(src + "/assets/scans/coarse.obj");
+        std::ifstream tin(src + "/assets/scans/truth.json");
+        const nlohmann::json sampleTruth = nlohmann::json::parse(tin);
+        const std::vector<CodedPlanarMesh> sampleTs{readCodedMesh(src + "/assets/templates/sample_window.offc"),
+                                                    readCodedMesh(src + "/assets/templates/sample_shop.offc")};
+        for (const auto& [sp, mode] : {std::pair{paper, "paper"}, std::pair{now, "now"}}) {
+            for (double occ : {0.0, 0.25, 0.4}) syntheticCase(synth::tallGroundFloorBuilding(), occ, tall, sp, mode);
+            for (double occ : {0.0, 0.25}) syntheticCase(synth::gabledShopsBuilding(), occ, shops, sp, mode);
+            enhanceCase("bundled sample", sample, sampleMesh, sampleTruth, sampleTs, sp, mode);
+        }
+    }
+    std::printf("| wall | split | elements | regions | tiles | alone in tile | phantom openings | floor lines (matched/truth, RMSD m) | "
+                "column lines | enhance: placed / right within 0.1 m / off or phantom |\n");
+    std::printf("|------|-------|----------|---------|-------|------|------|------|------|------|\n");
+    std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.name < b.name; });
+    for (const Row& r : rows) {
+        char alone[24], enh[48];
+        if (r.alone >= 0) std::snprintf(alone, sizeof alone, "%d", r.alone);
+        else std::snprintf(alone, sizeof alone, "–");
+        if (r.placed >= 0) std::snprintf(enh, sizeof enh, "%d / %d / %d", r.placed, r.right, r.off);
+        else std::snprintf(enh, sizeof enh, "–");
+        std::printf("| %s | %s | %zu | %zu | %zu | %s | %d%s | %s | %s | %s |\n", r.name.c_str(), r.mode.c_str(), r.elements, r.regions, r.tiles, alone,
+                    r.phantoms, r.alone < 0 ? " (openings, no truth)" : "", fmtLines(r.floorsMatched, r.floorsTruth, r.floorRmsd).c_str(),
+                    fmtLines(r.colsMatched, r.colsTruth, r.colRmsd).c_str(), enh);
+    }
+    std::printf("total %.1f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    return 0;
+}

@@ -1,0 +1,169 @@
+// Issue 11 on synthetic street scans with a known answer (truth.json of the synthetic scanner):
+// a gabled / stepped shop-front wall is split into regions with their own floors and columns, so every
+// element gets its own leaf tile; and enhance on a tall windowless ground floor under a tree crown
+// places exactly the true windows (replication only with evidence, aligned to its own row).
+
+#include "algo/lidar/enhance_pipeline.h"
+#include "algo/lidar/facade_split.h"
+#include "algo/lidar/lidar_pipeline.h"
+#include "algo/synth/building_spec.h"
+#include "algo/synth/ground_truth.h"
+#include "model/coded_mesh.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+using namespace fenestra;
+using namespace fenestra::lidar;
+
+namespace {
+
+synth::SynthOutput scanOf(const synth::BuildingSpec& b, synth::OccluderPreset occ, double occlusion, std::size_t points, std::uint64_t seed) {
+    synth::SynthSettings s;
+    s.scan.targetPoints = points;
+    s.scan.sigma = 0.01;
+    s.scan.seed = seed;
+    s.occluders = occ;
+    if (occ == synth::OccluderPreset::Paper) s.occlusionTarget = occlusion;
+    return synth::synthesize(b, s);
+}
+
+glm::dvec3 v3(const nlohmann::json& j) { return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()}; }
+
+// The truth openings (`key` = "windows" or "doors") of truth wall `w` as boxes in our wall frame.
+std::vector<Opening2D> truthBoxes(const nlohmann::json& truth, int w, const char* key, const WallFrame2D& ours, const glm::dvec3& cloudOrigin) {
+    const auto& tw = truth["walls"][w];
+    const glm::dvec3 o = v3(tw["origin"]), u = v3(tw["u"]), v = v3(tw["v"]);
+    auto toOurs = [&](double a, double b) {
+        const glm::dvec3 p = o + a * u + b * v - (cloudOrigin + ours.origin);
+        return glm::dvec2(glm::dot(p, ours.u), glm::dot(p, ours.v));
+    };
+    std::vector<Opening2D> out;
+    for (const auto& e : tw[key]) {
+        const double a = e["u"].get<double>(), b = e["v"].get<double>();
+        const glm::dvec2 p0 = toOurs(a, b), p1 = toOurs(a + e["width"].get<double>(), b + e["height"].get<double>());
+        out.push_back({std::min(p0.x, p1.x), std::min(p0.y, p1.y), std::max(p0.x, p1.x), std::max(p0.y, p1.y), false, -1});
+    }
+    return out;
+}
+
+const FaceCode kRecess{SculptOp::Difference, 0.25, 0.0, SculptDirection::Into};
+
+}  // namespace
+
+// Left a two-storey house (wall cut out above 7.2 m), a three-storey gable in the middle, a set-back
+// on the right (cut out above 10.4 m), a shop front of doors and shop windows below: the outline steps
+// twice, so three regions, each with its own floors; every window (the gable's two included) and every
+// door alone in its leaf tile, and the JSON tiles say so too.
+TEST(LidarRegions, GabledShopFrontEveryElementInItsOwnTile) {
+    const synth::SynthOutput sc = scanOf(synth::gabledShopsBuilding(), synth::OccluderPreset::None, 0.0, 150000, 5);
+    const nlohmann::json truth = nlohmann::json::parse(sc.truthJson);
+    PipelineParams p;
+    const PipelineResult r = runFacadeSplit(sc.scan.cloud, sc.coarse, p);
+    ASSERT_EQ(r.walls.size(), 1u);
+    const WallResult& w = r.walls[0];
+    std::vector<Opening2D> windows = truthBoxes(truth, 0, "windows", w.wall.frame, sc.scan.cloud.origin);
+    const std::vector<Opening2D> doors = truthBoxes(truth, 0, "doors", w.wall.frame, sc.scan.cloud.origin);
+    ASSERT_EQ(windows.size(), 4u + 8u + 5u + 2u) << "shop windows, first floor, second floor, gable";
+    ASSERT_EQ(doors.size(), 4u);
+    std::vector<Opening2D> gable;
+    for (const Opening2D& o : windows)
+        if (o.y0 > 10.4) gable.push_back(o);
+    ASSERT_EQ(gable.size(), 2u);
+    std::vector<Opening2D> all = windows;
+    all.insert(all.end(), doors.begin(), doors.end());
+    const int alone = elementsAloneInTiles(w.grid, all), gableAlone = elementsAloneInTiles(w.grid, gable);
+    std::printf("[ regions  ] %zu regions:", w.grid.regions.size());
+    for (const FacadeRegion& g : w.grid.regions) std::printf(" [%.2f, %.2f] top %.2f (%d floors)", g.x0, g.x1, g.top, g.floorCount);
+    std::printf("; %zu tiles, %d of %zu elements alone, gable %d of 2\n", w.grid.tiles().size(), alone, all.size(), gableAlone);
+    ASSERT_EQ(w.grid.regions.size(), 3u);
+    EXPECT_NEAR(w.grid.regions[0].top, 7.2, 0.3);
+    EXPECT_NEAR(w.grid.regions[1].top, 13.4, 0.3);
+    EXPECT_NEAR(w.grid.regions[2].top, 10.4, 0.3);
+    EXPECT_EQ(gableAlone, 2) << "every gable window its own tile";
+    EXPECT_EQ(alone, static_cast<int>(all.size())) << "every element its own tile";
+
+    // The report's tiles are the grid's leaves, in the wall frame.
+    const nlohmann::json j = pipelineToJson(r, sc.scan.cloud.origin);
+    const auto& tiles = j["walls"][0]["tiles"];
+    ASSERT_EQ(tiles.size(), w.grid.tiles().size());
+    const std::vector<int> of = tilesOfElements(w.grid, gable);
+    for (std::size_t i = 0; i < gable.size(); ++i) {
+        ASSERT_GE(of[i], 0);
+        const auto& t = tiles[static_cast<std::size_t>(of[i])];
+        const double cx = 0.5 * (gable[i].x0 + gable[i].x1), cy = 0.5 * (gable[i].y0 + gable[i].y1);
+        EXPECT_TRUE(t["u0"].get<double>() <= cx && cx < t["u1"].get<double>() && t["v0"].get<double>() <= cy && cy < t["v1"].get<double>());
+        EXPECT_EQ(t["region"], 1) << "the gable is the middle region";
+    }
+}
+
+// The issue's street case: a windowless 6.6 m ground floor, five rows of ten 1.3 × 1.8 m windows and a
+// quarter of the wall hidden by trees and a car. Enhance must place exactly the 50 windows, each with the
+// window template and within 0.1 m of the truth, none in the blank ground floor.
+TEST(EnhanceEvidence, TallGroundFloorUnderTreesPlacesExactlyTheTrueWindows) {
+    const synth::SynthOutput sc = scanOf(synth::tallGroundFloorBuilding(), synth::OccluderPreset::Paper, 0.25, 200000, 7);
+    const nlohmann::json truth = nlohmann::json::parse(sc.truthJson);
+    const std::vector<CodedPlanarMesh> ts{rectangleTemplate("window", 1.3, 1.8, {kRecess}), rectangleTemplate("small", 0.9, 1.1, {kRecess}),
+                                          rectangleTemplate("wide", 2.4, 1.8, {kRecess})};
+    EnhanceParams p;
+    const EnhanceResult r = runEnhance(sc.scan.cloud, sc.coarse, ts, p);
+    ASSERT_GE(r.split.walls.size(), 1u);
+    const WallResult& w = r.split.walls[0];
+    const std::vector<Opening2D> windows = truthBoxes(truth, 0, "windows", w.wall.frame, sc.scan.cloud.origin);
+    ASSERT_EQ(windows.size(), 50u);
+    std::vector<char> taken(windows.size(), 0);
+    int matched = 0, phantoms = 0, wrongTemplate = 0, replicated = 0;
+    double worst = 0;
+    for (const WallPlacement& wp : r.placements[0]) {
+        const auto hb = ts[static_cast<std::size_t>(wp.placement.templateIndex)].holeBounds();
+        const double x0 = wp.placement.x + hb.x0, y0 = wp.placement.y + hb.y0, x1 = wp.placement.x + hb.x1, y1 = wp.placement.y + hb.y1;
+        int best = -1;
+        double bestD = 1e9;
+        for (std::size_t i = 0; i < windows.size(); ++i) {
+            const Opening2D& t = windows[i];
+            const double d = std::max({std::abs(x0 - t.x0), std::abs(y0 - t.y0), std::abs(x1 - t.x1), std::abs(y1 - t.y1)});
+            if (!taken[i] && d < bestD) {
+                bestD = d;
+                best = static_cast<int>(i);
+            }
+        }
+        replicated += wp.placement.replicated;
+        if (std::getenv("LIDAR_PRINT_AE")) std::printf("    AE %.3f score %.3f %s\n", wp.placement.alignmentError, wp.placement.score, wp.templateName.c_str());
+        if (best < 0 || bestD > 0.1) {
+            ++phantoms;
+            std::printf("    off: %s at [%.2f, %.2f] x [%.2f, %.2f], %.2f m from the nearest free window%s\n", wp.templateName.c_str(), x0, x1, y0, y1,
+                        bestD, wp.placement.replicated ? " (replicated)" : "");
+            continue;
+        }
+        taken[static_cast<std::size_t>(best)] = 1;
+        ++matched;
+        worst = std::max(worst, bestD);
+        wrongTemplate += wp.templateName != "window";
+    }
+    std::printf("[ evidence ] %zu placements (%d replicated) for 50 windows: %d within 0.1 m (worst %.3f m), %d off or phantom, %d wrong template\n",
+                r.placements[0].size(), replicated, matched, worst, phantoms, wrongTemplate);
+    for (const FloorRow& f : w.grid.floors)
+        std::printf("    floor [%.2f, %.2f] %s, %zu column lines, %zu openings: %s\n", f.bottom, f.top, toString(f.kind), f.columnLines.size(),
+                    f.openings.size(), f.replication.c_str());
+    if (const char* dump = std::getenv("LIDAR_DUMP_DIR")) {  // for looking at the scan: wall points and boundary
+        if (FILE* f = std::fopen((std::string(dump) + "/tall_points.txt").c_str(), "w")) {
+            for (const auto& q : w.wall.points) std::fprintf(f, "%.3f %.3f\n", q.x, q.y);
+            std::fclose(f);
+        }
+        if (FILE* f = std::fopen((std::string(dump) + "/tall_boundary.txt").c_str(), "w")) {
+            for (const auto& q : w.grid.boundary) std::fprintf(f, "%.3f %.3f\n", q.x, q.y);
+            std::fclose(f);
+        }
+    }
+    EXPECT_EQ(r.placements[0].size(), 50u);
+    EXPECT_EQ(matched, 50);
+    EXPECT_EQ(phantoms, 0);
+    EXPECT_EQ(wrongTemplate, 0);
+    EXPECT_GT(replicated, 0) << "the crowns hide windows: some placements come from replication";
+}
