@@ -2,13 +2,17 @@
 // brute-force filter of the whole file, the bytes a query reads, and damaged files.
 
 #include "io/laz/copc.h"
+#include "io/laz/copc_writer.h"
 #include "io/laz/laz_reader.h"
 
+#include "common/oracles.h"
+#include "common/sha256.h"
 #include "common/temp_dir.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -227,6 +231,98 @@ TEST(Copc, QueryBecomesAPointCloudLikeTheWholeFile) {
     }
     // An empty query is an empty cloud, not the whole file.
     EXPECT_EQ(r.toCloud({}).size(), 0u);
+}
+
+/// A terrain-like PDRF 7 scan: x, y over 400 m x 300 m, z a gentle surface with noise, in scan order.
+std::vector<uint8_t> terrainScan(std::size_t n, uint32_t seed) {
+    std::vector<uint8_t> out(n * 36);
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (std::size_t i = 0; i < n; ++i) {
+        uint8_t* p = out.data() + i * 36;
+        const double x = 400.0 * double(i % 997) / 997.0 + u(rng) * 0.4, y = 300.0 * double(i) / double(n);
+        const double z = 20.0 + 5.0 * std::sin(x / 40.0) + 3.0 * std::cos(y / 25.0) + u(rng) * 0.05;
+        const int32_t X = int32_t(std::lround(x * 1000)), Y = int32_t(std::lround(y * 1000)), Z = int32_t(std::lround(z * 1000));
+        std::memcpy(p, &X, 4);
+        std::memcpy(p + 4, &Y, 4);
+        std::memcpy(p + 8, &Z, 4);
+        const uint16_t intensity = uint16_t(100 + rng() % 400);
+        std::memcpy(p + 12, &intensity, 2);
+        p[14] = 0x11;
+        p[16] = uint8_t(2 + (rng() % 5 == 0));
+        const double gps = 1.0e5 + double(i) * 1e-5;
+        std::memcpy(p + 22, &gps, 8);
+        const uint16_t rgb[3] = {uint16_t(z * 2000), uint16_t(x * 100), uint16_t(y * 150)};
+        std::memcpy(p + 30, rgb, 6);
+    }
+    return out;
+}
+
+TEST(Copc, OurWriterMakesAnOctreeThatQueriesLikeABruteForceFilter) {
+    const std::size_t n = 200000;
+    const std::vector<uint8_t> recs = terrainScan(n, 3);
+    LasHeader h;
+    h.pdrf = 7;
+    h.recordLength = 36;
+    h.scale[0] = h.scale[1] = h.scale[2] = 0.001;
+    test::TempDir dir;
+    const std::string path = dir.file("terrain.copc.laz");
+    CopcWriteOptions opt;
+    opt.leafCapacity = 5000;
+    opt.samplePerNode = 2000;
+    const CopcWriteResult w = writeCopc(path, h, recs.data(), n, opt);
+    EXPECT_GE(w.depth, 3);
+    ASSERT_TRUE(CopcReader::isCopc(path));
+    CopcReader r(path);
+    EXPECT_EQ(r.allNodes().size(), w.nodes);
+    EXPECT_EQ(r.maxDepth(), w.depth);
+    uint64_t points = 0;
+    for (const CopcNode& node : r.allNodes()) {
+        points += node.pointCount;
+        EXPECT_LE(node.pointCount, opt.leafCapacity);
+    }
+    EXPECT_EQ(points, n);
+    // The LAZ layer reads it as an ordinary variable-chunk LAZ: every record, once.
+    const LazReader laz(path);
+    const std::vector<uint8_t> fileOrder = laz.decodeAll(1);
+    EXPECT_EQ(sortedRecords(fileOrder, 36), sortedRecords(recs, 36));
+    // Queries against the brute force over the input.
+    std::mt19937 rng(8);
+    for (int k = 0; k < 12; ++k) {
+        std::uniform_real_distribution<double> ux(0, 400), uy(0, 300);
+        const double x0 = ux(rng), y0 = uy(rng), w0 = 5 + 60 * (k % 3), h0 = 5 + 40 * (k % 4);
+        const CopcBox box{{x0, y0, k % 2 ? 18.0 : -1e9}, {x0 + w0, y0 + h0, 1e9}};
+        CopcReader q(path);
+        const std::vector<uint8_t> got = q.query(box, -1);
+        std::vector<uint8_t> want;
+        for (std::size_t i = 0; i < n; ++i)
+            if (box.contains(q.position(recs.data() + i * 36))) want.insert(want.end(), recs.begin() + long(i * 36), recs.begin() + long((i + 1) * 36));
+        ASSERT_EQ(sortedRecords(got, 36), sortedRecords(want, 36)) << "box " << k;
+        // Nodes outside the box are not read.
+        EXPECT_LT(q.stats().chunkBytes, q.fileSize()) << "box " << k;
+    }
+}
+
+TEST(Copc, OurCopcFileDecodesIdenticallyInLazPerf) {
+    FENESTRA_ORACLE_OR_SKIP(lazperf, "laz-perf");
+    (void)lazperf;
+    const std::size_t n = 60000;
+    const std::vector<uint8_t> recs = terrainScan(n, 4);
+    LasHeader h;
+    h.pdrf = 7;
+    h.recordLength = 36;
+    h.scale[0] = h.scale[1] = h.scale[2] = 0.001;
+    test::TempDir dir;
+    const std::string path = dir.file("t.copc.laz");
+    CopcWriteOptions opt;
+    opt.leafCapacity = 4000;
+    opt.samplePerNode = 1500;
+    (void)writeCopc(path, h, recs.data(), n, opt);
+    const std::vector<uint8_t> fileOrder = LazReader(path).decodeAll(1);
+    const auto res = test::runOracle("node " + std::string(FENESTRA_SOURCE_DIR) + "/tests/oracles/laz_decode.js " + path);
+    ASSERT_EQ(res.exitCode, 0) << res.output;
+    EXPECT_NE(res.output.find("\"sha256\":\"" + test::sha256Hex(fileOrder.data(), fileOrder.size()) + "\""), std::string::npos) << res.output;
+    EXPECT_NE(res.output.find("\"points\":" + std::to_string(n)), std::string::npos) << res.output;
 }
 
 TEST(Copc, NotCopcAndDamagedFilesAreRefusedClearly) {
