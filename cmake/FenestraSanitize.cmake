@@ -21,3 +21,17 @@ if(FENESTRA_SANITIZE)
     add_compile_options(-fsanitize=fuzzer-no-link)
   endif()
 endif()
+
+# Called once all targets exist (top-level CMakeLists.txt). clang links the sanitizer runtimes into
+# executables only; a shared module resolves them from the executable that opens it, so the
+# module's -Wl,--no-undefined (src/io/CMakeLists.txt) cannot hold in a sanitized clang build.
+function(fenestra_sanitize_fixups)
+  if(NOT FENESTRA_SANITIZE OR NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang" OR NOT TARGET fenestra_citygml)
+    return()
+  endif()
+  get_target_property(_opts fenestra_citygml LINK_OPTIONS)
+  if(_opts)
+    list(REMOVE_ITEM _opts -Wl,--no-undefined)
+    set_target_properties(fenestra_citygml PROPERTIES LINK_OPTIONS "${_opts}")
+  endif()
+endfunction()

@@ -25,4 +25,13 @@ target_link_libraries(fuzz_image PRIVATE ${OpenCV_LIBS})
 add_executable(fuzz_make_seeds make_seeds.cpp ${PROJECT_SOURCE_DIR}/src/algo/photo/facade_generator.cpp ${FENESTRA_FUZZ_IMAGE_SOURCES})
 target_link_libraries(fuzz_make_seeds PRIVATE fenestra_io fenestra_model ${OpenCV_LIBS})
 target_include_directories(fuzz_make_seeds PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(fuzz_make_seeds PRIVATE FENESTRA_SHARED_DATA="")  # io_test_util.h names it
 fenestra_target_warnings(fuzz_make_seeds)
+
+# CityGML is read by a module opened at run time (src/io/citygml_module.cpp): build it with the fuzzer.
+if(TARGET fenestra_citygml)
+  get_target_property(_fenestra_citygml_type fenestra_citygml TYPE)
+  if(_fenestra_citygml_type STREQUAL "MODULE_LIBRARY")
+    add_dependencies(fuzz_citygml fenestra_citygml)
+  endif()
+endif()

@@ -188,7 +188,7 @@ void modelSeeds(const fs::path& source) {
     e.semantic = SemanticClass::Window;
     e.extraSet = {{"note", "seed"}};
     setAttributes(s.undoStack(), {bottom}, e);
-    addPolygon(s.undoStack(), bottom, Polygon{{{10, 160}, {90, 160}, {50, 220}}});
+    addPolygon(s.undoStack(), bottom, Polygon{{{0.1, 0.2}, {0.4, 0.2}, {0.25, 0.8}}});
     createGroup(s.undoStack(), "floors", {top, bottom});
     const auto& bays = doc.tree().shape(top).children;
     createSyncGroup(s.undoStack(), "bays", {bays.at(0), bays.at(1)});
