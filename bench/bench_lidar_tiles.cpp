@@ -127,7 +127,8 @@ void splitMetrics(Row& r, const FacadeGrid& g, const std::vector<Box>& boxes, co
 
 // ---- real walls -------------------------------------------------------------------------------------
 
-void nuistCase(const std::string& b, const SplitParams& sp, const char* mode) {
+void nuistCase(const std::string& b, SplitParams sp, const char* mode, bool groundFloor = false) {
+    sp.groundFloor = groundFloor;
     const fs::path dir = fs::path(FENESTRA_SHARED_DATA) / "nuist" / b / "facade_1";
     if (!fs::exists(dir / "wall_1.txt")) return;
     const PointCloud wall = readPointCloud((dir / "wall_1.txt").string());
@@ -149,7 +150,7 @@ void nuistCase(const std::string& b, const SplitParams& sp, const char* mode) {
         if (xs.size() >= 10) boxes.push_back({pct(xs, 0.01), pct(ys, 0.01), pct(xs, 0.99), pct(ys, 0.99), n.substr(0, n.find('_'))});
     }
     Row r;
-    r.name = "NUIST " + b;
+    r.name = "NUIST " + b + (groundFloor ? " --ground-floor" : "");
     r.mode = mode;
     splitMetrics(r, w.grid, boxes);
     rows.push_back(r);
@@ -322,6 +323,8 @@ int main(int argc, char** argv) {
     for (const auto& [sp, mode] : {std::pair{paper, "paper"}, std::pair{now, "now"}}) {
         nuistCase("building_1", sp, mode);
         nuistCase("building_2", sp, mode);
+        nuistCase("building_1", sp, mode, true);  // as the issue ran it
+        nuistCase("building_2", sp, mode, true);
         saGibbsCase("face3.txt", "gt/window_03.txt", sp, mode);
         saGibbsCase("original_facade_01.txt", "", sp, mode);
     }

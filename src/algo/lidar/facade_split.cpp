@@ -677,7 +677,23 @@ static void splitRegion(const std::vector<glm::dvec2>& points, double width, dou
         }
     }
     for (FloorRow& f : g.floors) {
-        f.columnLines = f.kind == FloorKind::Regular ? g.columnLines : columnsOf(f, nullptr);
+        if (f.kind == FloorKind::Regular) {
+            f.columnLines = g.columnLines;
+        } else {
+            // A ground or top floor has its own column lines; where its F(L_V) is 0 (no outline within
+            // w/2 in the band: a pier between shop doors whose outlines the shadow rule dropped) the
+            // regular floors' lines hold too (issue 11, NUIST with --ground-floor: doors shared tiles).
+            std::vector<std::uint8_t> fv;
+            f.columnLines = columnsOf(f, &fv);
+            if (p.replicateNeedsEvidence) {
+                for (double x : g.columnLines) {
+                    const std::size_t k = static_cast<std::size_t>(std::lround(x / p.sampleStep));
+                    const bool near = std::any_of(f.columnLines.begin(), f.columnLines.end(), [&](double c) { return std::abs(c - x) < 0.5; });
+                    if (k < fv.size() && !fv[k] && !near) f.columnLines.push_back(x);
+                }
+                std::sort(f.columnLines.begin(), f.columnLines.end());
+            }
+        }
         f.openings = tileOpenings(g.boundary, f.bottom, f.top, f.columnLines, width);
     }
     g.ms.vertical = msSince(t);
@@ -1039,8 +1055,11 @@ static void splitRegions(const std::vector<glm::dvec2>& points, double width, do
         r.height = top;
         r.alpha = g.alpha;
         r.spacing = g.spacing;
+        // A region lower than the wall has its top edge inside the wall's convex hull: that outline is
+        // no opening, so it is dropped as the hull's neighbourhood is (SplitParams::hullDistance).
+        const double outline = top < height - ecell ? top - p.hullDistance : std::numeric_limits<double>::max();
         for (const auto& q : g.boundary)
-            if (q.x >= xa && q.x < xb && q.y <= top) r.boundary.push_back({q.x - xa, q.y});
+            if (q.x >= xa && q.x < xb && q.y <= top && q.y < outline) r.boundary.push_back({q.x - xa, q.y});
         if (pts.size() < 10) continue;
         // The region's empty-cell components: the wall's, resampled at the region's cell centres.
         const int rec = static_cast<int>(std::ceil(r.width / ecell)) + 1, rer = static_cast<int>(std::ceil(top / ecell)) + 1;

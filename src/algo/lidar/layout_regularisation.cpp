@@ -101,7 +101,9 @@ RegularisationResult regulariseLayout(const FacadeGrid& grid, const std::vector<
             throw InvalidArgumentError("layout regularisation: placement " + std::to_string(i) + " refers to floor " + std::to_string(tp.floor) +
                                        " of " + std::to_string(grid.floors.size()));
         if (grid.floors[static_cast<std::size_t>(tp.floor)].kind != FloorKind::Regular) continue;
-        byColumn[tp.column].push_back(i);
+        // A column is a tile index within its region (issue 11): region r's column c is key r·1000 + c,
+        // so columns of different gables are never pulled onto one line.
+        byColumn[grid.floors[static_cast<std::size_t>(tp.floor)].region * 1000 + tp.column].push_back(i);
         byRow[tp.floor].push_back(i);
     }
     if (byColumn.empty()) return r;

@@ -30,7 +30,7 @@ struct RegularisationParams {
 
 struct RegularisationResult {
     std::vector<TemplatePlacement> placements;  // snapped (others unchanged)
-    std::vector<int> columns;                   // tile indices that got a line x*
+    std::vector<int> columns;                   // tile indices that got a line x* (region · 1000 + tile index)
     std::vector<double> columnLines;            // x*_i (wall metres, hole-box centres)
     std::vector<int> rows;                      // floor indices that got a line y*
     std::vector<double> rowLines;               // y*_j
