@@ -783,7 +783,25 @@ static void splitRegion(const std::vector<glm::dvec2>& points, double width, dou
                                            : "scanned: size " + pct(f.size / conf.size) + " of the confident floor's";
                 continue;
             }
-            if (!noPoints && visible == 0) {
+            // A row of its own kind (shop windows under windows): its visible openings repeat (sizes within
+            // 15 % of their median) and sit centred in their tiles. It is evidence for its own row only.
+            std::vector<const Opening2D*> seen;
+            std::vector<double> sw, sh, soff;
+            for (std::size_t j = 0; j < nt; ++j) {
+                const Opening2D* o = openingIn(before[i], j);
+                if (!o || occluded[j]) continue;
+                seen.push_back(o);
+                sw.push_back(o->x1 - o->x0);
+                sh.push_back(o->y1 - o->y0);
+                soff.push_back(std::abs(0.5 * (o->x0 + o->x1) - 0.5 * (ex[j] + ex[j + 1])));
+            }
+            bool rowRepeats = seen.size() >= 2 && median(soff) <= 0.15;
+            if (rowRepeats) {
+                const double mw = median(sw), mh = median(sh);
+                for (const Opening2D* o : seen) rowRepeats = rowRepeats && std::abs((o->x1 - o->x0) - mw) <= 0.15 * mw && std::abs((o->y1 - o->y0) - mh) <= 0.15 * mh;
+            }
+            const bool rowOnly = !noPoints && visible == 0 && rowRepeats;
+            if (!noPoints && visible == 0 && !rowRepeats) {
                 f.replication = "not replicated: " + std::to_string(nOcc) + " occluded tile(s), but its visible part (" + pct(f.coverage) +
                                 " covered) shows no window-like openings";
                 continue;
@@ -794,6 +812,13 @@ static void splitRegion(const std::vector<glm::dvec2>& points, double width, dou
             for (std::size_t j = 0; j < nt; ++j) {
                 const Opening2D* o = openingIn(before[i], j);
                 if (!o || occluded[j]) continue;
+                if (rowOnly) {
+                    rw.push_back(o->x1 - o->x0);
+                    ry0.push_back(o->y0);
+                    ry1.push_back(o->y1);
+                    roff.push_back(std::abs(0.5 * (o->x0 + o->x1) - 0.5 * (ex[j] + ex[j + 1])));
+                    continue;
+                }
                 for (const Opening2D& c : conf.openings)
                     if (std::abs((o->x1 - o->x0) - (c.x1 - c.x0)) <= 0.35 * (c.x1 - c.x0) && std::abs((o->y1 - o->y0) - (c.y1 - c.y0)) <= 0.35 * (c.y1 - c.y0)) {
                         rw.push_back(o->x1 - o->x0);
@@ -815,9 +840,9 @@ static void splitRegion(const std::vector<glm::dvec2>& points, double width, dou
                 // Source: the confident floor's opening in this column, else the most confident floor's
                 // visible one (up the column).
                 int src = -1;
-                const Opening2D* so = openingIn(before[g.confidentFloor], j);
+                const Opening2D* so = rowOnly ? nullptr : openingIn(before[g.confidentFloor], j);
                 if (so) src = g.confidentFloor;
-                for (std::size_t k = 0; !so && k < byConfidence.size(); ++k) {
+                for (std::size_t k = 0; !so && !rowOnly && k < byConfidence.size(); ++k) {
                     const int fi = byConfidence[k];
                     if (fi == i) continue;
                     const double share = scannedShare(ex[j], ex[j + 1], g.floors[fi].bottom, g.floors[fi].top);
@@ -856,6 +881,7 @@ static void splitRegion(const std::vector<glm::dvec2>& points, double width, dou
             f.replication = std::string(i == g.confidentFloor ? "confident floor; " : "") + (done > 0 ? "replicated " + std::to_string(done) + " of " + std::to_string(nOcc) + " occluded tile(s)"
                                       : "not replicated: " + std::to_string(nOcc) + " occluded tile(s), no column shows an opening there") +
                             (noPoints ? " (no points in the band)"
+                             : rowOnly ? ", evidence: " + std::to_string(seen.size()) + " repeated openings of the row's own kind, implied along the row"
                                       : ", evidence: " + std::to_string(visible) + " visible opening(s) in the row" +
                                             (d0.empty() ? ", aligned by the floor offset" : ", aligned to them"));
         }
