@@ -8,6 +8,9 @@
 #include "algo/lidar/lidar_pipeline.h"
 #include "algo/synth/building_spec.h"
 #include "algo/synth/ground_truth.h"
+#include "io/mesh_io.h"
+#include "io/offc_io.h"
+#include "io/point_cloud_io.h"
 #include "model/coded_mesh.h"
 
 #include <gtest/gtest.h>
@@ -17,6 +20,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <string>
 
 using namespace fenestra;
@@ -54,6 +58,35 @@ std::vector<Opening2D> truthBoxes(const nlohmann::json& truth, int w, const char
 }
 
 const FaceCode kRecess{SculptOp::Difference, 0.25, 0.0, SculptDirection::Into};
+
+// Placements of one wall against the truth boxes: right = every hole-box edge within 0.1 m of a not yet
+// matched truth box (so of the right size: the sample's window and shop window differ by 1.2 m in
+// width); anything else is off (a phantom, a wrong template or position).
+struct Score {
+    int right = 0, off = 0, replicated = 0;
+};
+Score score(const std::vector<WallPlacement>& ps, const std::vector<CodedPlanarMesh>& ts, const std::vector<Opening2D>& truth) {
+    Score s;
+    std::vector<char> taken(truth.size(), 0);
+    for (const WallPlacement& wp : ps) {
+        const auto hb = ts[static_cast<std::size_t>(wp.placement.templateIndex)].holeBounds();
+        const double x0 = wp.placement.x + hb.x0, y0 = wp.placement.y + hb.y0, x1 = wp.placement.x + hb.x1, y1 = wp.placement.y + hb.y1;
+        int best = -1;
+        for (std::size_t i = 0; i < truth.size(); ++i) {
+            const Opening2D& t = truth[i];
+            const double d = std::max({std::abs(x0 - t.x0), std::abs(y0 - t.y0), std::abs(x1 - t.x1), std::abs(y1 - t.y1)});
+            if (!taken[i] && d <= 0.1) best = static_cast<int>(i);
+        }
+        s.replicated += wp.placement.replicated;
+        if (best < 0) {
+            ++s.off;
+            continue;
+        }
+        taken[static_cast<std::size_t>(best)] = 1;
+        ++s.right;
+    }
+    return s;
+}
 
 }  // namespace
 
@@ -166,4 +199,26 @@ TEST(EnhanceEvidence, TallGroundFloorUnderTreesPlacesExactlyTheTrueWindows) {
     EXPECT_EQ(phantoms, 0);
     EXPECT_EQ(wrongTemplate, 0);
     EXPECT_GT(replicated, 0) << "the crowns hide windows: some placements come from replication";
+}
+
+// The bundled sample (assets/scans, what scripts/run.sh enhances with the sample's two templates):
+// before issue 11, 19 placements for its 29 windows and 1 door, 18 right. The tree crowns and stacked
+// balconies hide two window columns on every floor, the car and crowns three shop windows: the rows imply
+// them. The door has no template and gets none; one shop window behind the car stays unplaced.
+TEST(EnhanceEvidence, BundledSampleRowsImplyTheHiddenWindowsAndNothingElse) {
+    const std::string src = FENESTRA_SOURCE_DIR;
+    const PointCloud cloud = readPointCloud(src + "/assets/scans/scan.ply");
+    const Mesh coarse = readMesh(src + "/assets/scans/coarse.obj");
+    std::ifstream in(src + "/assets/scans/truth.json");
+    const nlohmann::json truth = nlohmann::json::parse(in);
+    const std::vector<CodedPlanarMesh> ts{readCodedMesh(src + "/assets/templates/sample_window.offc"), readCodedMesh(src + "/assets/templates/sample_shop.offc")};
+    const EnhanceResult r = runEnhance(cloud, coarse, ts, EnhanceParams{});
+    const WallResult& w = r.split.walls[0];
+    const std::vector<Opening2D> windows = truthBoxes(truth, 0, "windows", w.wall.frame, cloud.origin);
+    ASSERT_EQ(windows.size(), 29u);
+    const Score sc = score(r.placements[0], ts, windows);
+    std::printf("[ evidence ] bundled sample: %zu placements (%d replicated), %d of 29 windows right, %d off\n", r.placements[0].size(), sc.replicated,
+                sc.right, sc.off);
+    EXPECT_GE(sc.right, 27);
+    EXPECT_EQ(sc.off, 0) << "no phantom, no wrong template";
 }
