@@ -325,6 +325,26 @@ TEST(Copc, OurCopcFileDecodesIdenticallyInLazPerf) {
     EXPECT_NE(res.output.find("\"points\":" + std::to_string(n)), std::string::npos) << res.output;
 }
 
+TEST(Copc, DepthWithinABudgetIsWhatAViewerLoadsFirst) {
+    SKIP_WITHOUT_LAZ_DATA();
+    CopcReader r(kLaz + "laspy/simple.copc.laz");
+    const CopcBox all = r.rootCube();
+    std::vector<uint64_t> cumulative(4, 0);
+    for (const CopcNode& n : r.allNodes())
+        for (int d = n.key.d; d < 4; ++d) cumulative[std::size_t(d)] += n.pointCount;
+    EXPECT_EQ(cumulative[3], 1065u);
+    EXPECT_EQ(r.depthWithinBudget(all, 1065), 3);
+    EXPECT_EQ(r.depthWithinBudget(all, cumulative[2]), 2);
+    EXPECT_EQ(r.depthWithinBudget(all, cumulative[2] - 1), 1);
+    EXPECT_EQ(r.depthWithinBudget(all, cumulative[0] - 1), -1);
+    // Loading to that depth stays within the budget and is the coarse part of the cloud.
+    const int d = r.depthWithinBudget(all, 500);
+    ASSERT_GE(d, 0);
+    const std::vector<uint8_t> coarse = r.query(all, d);
+    EXPECT_LE(coarse.size() / r.header().recordLength, 500u);
+    EXPECT_EQ(coarse.size() / r.header().recordLength, cumulative[std::size_t(d)]);
+}
+
 TEST(Copc, NotCopcAndDamagedFilesAreRefusedClearly) {
     SKIP_WITHOUT_LAZ_DATA();
     try {

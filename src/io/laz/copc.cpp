@@ -235,6 +235,22 @@ std::vector<CopcNode> CopcReader::nodesIn(const CopcBox& box, int maxDepth) {
     return out;
 }
 
+int CopcReader::depthWithinBudget(const CopcBox& box, uint64_t budget) {
+    std::vector<uint64_t> perLevel;
+    for (const CopcNode& n : nodesIn(box, -1)) {
+        if (perLevel.size() <= std::size_t(n.key.d)) perLevel.resize(std::size_t(n.key.d) + 1, 0);
+        perLevel[std::size_t(n.key.d)] += n.pointCount;
+    }
+    int depth = -1;
+    uint64_t total = 0;
+    for (std::size_t d = 0; d < perLevel.size(); ++d) {
+        total += perLevel[d];
+        if (total > budget) break;
+        depth = int(d);
+    }
+    return depth;
+}
+
 std::vector<uint8_t> CopcReader::decodeNode(const CopcNode& node, uint32_t layers) {
     const std::vector<uint8_t> bytes = read(node.offset, node.byteSize, m_stats.chunkBytes);
     std::vector<uint8_t> records(std::size_t(node.pointCount) * m_header.recordLength);

@@ -104,6 +104,10 @@ public:
     const std::vector<CopcNode>& allNodes();
     /// Deepest level with a node (loads all pages). -1 for a file without points.
     int maxDepth();
+    /// The deepest level D such that levels 0..D of the nodes meeting `box` hold at most `budget`
+    /// points in total (-1 when even the root exceeds it): what a viewer loads first, coarse to
+    /// fine, within its point budget. Loads the hierarchy pages the box reaches; decodes nothing.
+    int depthWithinBudget(const CopcBox& box, uint64_t budget);
     /// Hierarchy pages loaded so far.
     std::size_t pagesLoaded() const { return m_pagesLoaded; }
 

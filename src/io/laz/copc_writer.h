@@ -22,8 +22,8 @@
 namespace fenestra::laz {
 
 struct CopcWriteOptions {
-    uint32_t leafCapacity = 20000;   // a node with at most this many points is a leaf
-    uint32_t samplePerNode = 10000;  // points an inner node keeps
+    uint32_t leafCapacity = 10000;   // a node with at most this many points is a leaf
+    uint32_t samplePerNode = 4000;   // points an inner node keeps
     int maxDepth = 12;
 };
 
