@@ -3,6 +3,7 @@
 
 #include "cli/cli_command.h"
 #include "io/file_format.h"
+#include "io/laz/copc.h"
 #include "io/laz/laz_point_cloud.h"
 #include "io/mesh_io.h"
 #include "io/point_cloud_io.h"
@@ -34,6 +35,34 @@ nlohmann::json bboxJson(bool any, const glm::dvec3& lo, const glm::dvec3& hi) {
     return nlohmann::json::array({lo.x, lo.y, lo.z, hi.x, hi.y, hi.z});
 }
 
+/// COPC: the octree as the hierarchy describes it (all pages read; no points decoded).
+nlohmann::json copcJson(const std::string& file) {
+    laz::CopcReader r(file);
+    const auto& nodes = r.allNodes();
+    const int depth = r.maxDepth();
+    uint64_t points = 0;
+    for (const auto& n : nodes) points += n.pointCount;
+    const laz::CopcBox cube = r.rootCube();
+    const laz::LasHeader& h = r.header();
+    std::cout << "copc:         " << nodes.size() << " nodes, depth 0-" << depth << ", " << r.pagesLoaded() << " hierarchy page(s), spacing "
+              << r.info().spacing << "\n"
+              << "copc bounds:  " << vec3Text({h.minXYZ[0], h.minXYZ[1], h.minXYZ[2]}) << " .. " << vec3Text({h.maxXYZ[0], h.maxXYZ[1], h.maxXYZ[2]})
+              << "\n"
+              << "copc cube:    " << vec3Text(cube.lo) << " .. " << vec3Text(cube.hi) << "\n";
+    nlohmann::json c;
+    c["bounds"] = {h.minXYZ[0], h.minXYZ[1], h.minXYZ[2], h.maxXYZ[0], h.maxXYZ[1], h.maxXYZ[2]};
+    c["cube"] = {cube.lo.x, cube.lo.y, cube.lo.z, cube.hi.x, cube.hi.y, cube.hi.z};
+    c["center"] = {r.info().center.x, r.info().center.y, r.info().center.z};
+    c["halfsize"] = r.info().halfSize;
+    c["spacing"] = r.info().spacing;
+    c["depth"] = depth;
+    c["nodes"] = nodes.size();
+    c["hierarchy_pages"] = r.pagesLoaded();
+    c["points"] = points;
+    c["gps_time"] = {r.info().gpsMin, r.info().gpsMax};
+    return c;
+}
+
 int runInfo(const InfoOptions& o) {
     const FileKind kind = detectFileKind(o.file);
     nlohmann::json j;
@@ -60,6 +89,7 @@ int runInfo(const InfoOptions& o) {
         j["damage"] = s.damage;
         j["bbox"] = bboxJson(s.any, lo, hi);
         j["properties"] = s.properties;
+        if (laz::CopcReader::isCopc(o.file)) j["copc"] = copcJson(o.file);
     } else if (kind == FileKind::PointCloud) {
         PointCloudFileInfo info;
         const PointCloud c = readPointCloud(o.file, &info);
