@@ -27,6 +27,7 @@ namespace {
 struct SynthArgs {
     std::string outDir;
     std::string spec;
+    std::string building;
     std::size_t points = 200000;
     double angularStep = 0.0;
     double sigma = 0.0;
@@ -43,7 +44,8 @@ struct SynthArgs {
 int runSynth(const SynthArgs& a) {
     using namespace fenestra::synth;
     const auto start = std::chrono::steady_clock::now();
-    BuildingSpec spec = a.spec.empty() ? defaultBuilding() : loadBuildingSpec(a.spec);
+    if (!a.spec.empty() && !a.building.empty()) throw InvalidArgumentError("synth: give --spec or --building, not both");
+    BuildingSpec spec = !a.spec.empty() ? loadBuildingSpec(a.spec) : namedBuilding(a.building.empty() ? "default" : a.building);
     if (a.profileYaw != 0.0) spec.scanner.profileYawDeg = a.profileYaw;
     if (a.crossed) spec.scanner.crossedProfiles = true;
 
@@ -107,6 +109,7 @@ RunFunction setup(CLI::App& sub) {
     auto a = std::make_shared<SynthArgs>();
     sub.add_option("--out-dir", a->outDir, "Folder for scan.ply, coarse.obj and truth.json")->required();
     sub.add_option("--spec", a->spec, "Building spec JSON (default: the built-in building)");
+    sub.add_option("--building", a->building, "A built-in building: default | tall-ground | gabled-shops (docs/synthetic_scanner.md)");
     sub.add_option("--points", a->points, "About this many points (default 200000)")->check(CLI::Range(1, 50000000));
     sub.add_option("--angular-step", a->angularStep, "Fixed angular step in degrees instead of --points")
         ->check(CLI::PositiveNumber);

@@ -173,7 +173,15 @@ TEST(TemplateActions, FitAssignSculptAreUndoableStepsOnTheDocument) {
     const Mesh out = readMesh(dir.file("detailed.obj"));
     const sculpt::MeshCheck mc = sculpt::checkMesh(out);
     EXPECT_TRUE(mc.ok()) << mc.summary();
-    EXPECT_LT(mc.volume, sculpt::meshVolume(scan().coarse) + 24.0 * 16.0 * 0.05) << "recesses removed volume";
+    // Each placement sculpts its template's recess (hole area × 0.25 m, boxes inside the wall and apart):
+    // the volume is the rectified model's less exactly that deficit (a mesh without any recess misses
+    // it by 100 %; before, the bound allowed 19.2 m³ of slack against an effect of 18.9 m³).
+    const std::size_t small = s.document().shapesUsingTemplate("small").size();
+    const double deficit = (static_cast<double>(used.size()) * 1.4 * 1.8 + static_cast<double>(small) * 0.9 * 1.1) * 0.25;
+    const double rectified = sculpt::meshVolume(sculptInputFromDocument(s.document(), scan().coarse).rectified);
+    std::printf("[ enhance  ] sculpt removed %.3f m³, analytic deficit %.3f m³\n", rectified - mc.volume, deficit);
+    ASSERT_GT(deficit, 10.0);
+    EXPECT_NEAR(rectified - mc.volume, deficit, 0.05 * deficit) << "recesses removed the analytic volume";
     EXPECT_EQ(s.undoStack().size(), steps + 1) << "sculpt does not change the document";
 
     // A template pushed off the wall is named by its tile.
