@@ -258,13 +258,19 @@ std::vector<uint8_t> terrainScan(std::size_t n, uint32_t seed) {
     return out;
 }
 
-TEST(Copc, OurWriterMakesAnOctreeThatQueriesLikeABruteForceFilter) {
-    const std::size_t n = 200000;
-    const std::vector<uint8_t> recs = terrainScan(n, 3);
+/// The header terrainScan's records are written with (PDRF 7, millimetres).
+LasHeader terrainHeader() {
     LasHeader h;
     h.pdrf = 7;
     h.recordLength = 36;
     h.scale[0] = h.scale[1] = h.scale[2] = 0.001;
+    return h;
+}
+
+TEST(Copc, OurWriterMakesAnOctreeThatQueriesLikeABruteForceFilter) {
+    const std::size_t n = 200000;
+    const std::vector<uint8_t> recs = terrainScan(n, 3);
+    const LasHeader h = terrainHeader();
     test::TempDir dir;
     const std::string path = dir.file("terrain.copc.laz");
     CopcWriteOptions opt;
@@ -308,10 +314,7 @@ TEST(Copc, OurCopcFileDecodesIdenticallyInLazPerf) {
     (void)lazperf;
     const std::size_t n = 60000;
     const std::vector<uint8_t> recs = terrainScan(n, 4);
-    LasHeader h;
-    h.pdrf = 7;
-    h.recordLength = 36;
-    h.scale[0] = h.scale[1] = h.scale[2] = 0.001;
+    const LasHeader h = terrainHeader();
     test::TempDir dir;
     const std::string path = dir.file("t.copc.laz");
     CopcWriteOptions opt;

@@ -7,6 +7,7 @@
 
 #include "io/laz/arithmetic_coder.h"
 #include "io/laz/integer_compressor.h"
+#include "io/laz/streaming_median.h"
 
 #include <algorithm>
 #include <array>
@@ -38,67 +39,6 @@ inline void put32(std::vector<uint8_t>& out, uint32_t v) {
     st32(out.data() + at, v);
 }
 inline uint8_t clampU8(int v) { return uint8_t(v <= 0 ? 0 : (v >= 255 ? 255 : v)); }
-
-/// Median of the last five values, updated in O(1) the way LASzip does it (the predictor of the X
-/// and Y differences). Not a true sliding median: LASzip's insertion rule is part of the format.
-struct StreamingMedian5 {
-    int32_t v[5] = {0, 0, 0, 0, 0};
-    bool high = true;
-    void reset() {
-        std::fill(std::begin(v), std::end(v), 0);
-        high = true;
-    }
-    int32_t get() const { return v[2]; }
-    void add(int32_t x) {
-        if (high) {
-            if (x < v[2]) {
-                v[4] = v[3];
-                v[3] = v[2];
-                if (x < v[0]) {
-                    v[2] = v[1];
-                    v[1] = v[0];
-                    v[0] = x;
-                } else if (x < v[1]) {
-                    v[2] = v[1];
-                    v[1] = x;
-                } else {
-                    v[2] = x;
-                }
-            } else {
-                if (x < v[3]) {
-                    v[4] = v[3];
-                    v[3] = x;
-                } else {
-                    v[4] = x;
-                }
-                high = false;
-            }
-        } else {
-            if (v[2] < x) {
-                v[0] = v[1];
-                v[1] = v[2];
-                if (v[4] < x) {
-                    v[2] = v[3];
-                    v[3] = v[4];
-                    v[4] = x;
-                } else if (v[3] < x) {
-                    v[2] = v[3];
-                    v[3] = x;
-                } else {
-                    v[2] = x;
-                }
-            } else {
-                if (v[1] < x) {
-                    v[0] = v[1];
-                    v[1] = x;
-                } else {
-                    v[0] = x;
-                }
-                high = true;
-            }
-        }
-    }
-};
 
 /// Symbol models LASzip creates only when a context value first occurs (e.g. one classification
 /// model per previous class). A model first used in a chunk starts fresh, exactly as LASzip's
@@ -260,7 +200,7 @@ struct Point14Context {
     IntegerCompressor icIntensity{16, 4}, icScanAngle{16, 2}, icPointSource{16, 1};
     SymbolModel gpsMulti{kGpsMultiTotal}, gps0Diff{5};
     IntegerCompressor icGps{32, 9};
-    StreamingMedian5 xDiff[12], yDiff[12];
+    Median5 xDiff[12], yDiff[12];
     int32_t lastZ[8] = {};
     uint16_t lastIntensity[8] = {};
     // Up to four interleaved GPS time sequences (e.g. several flight lines' pulses).
@@ -759,6 +699,12 @@ struct ColorContext {
     uint16_t last[4] = {};  // R, G, B, NIR
     RgbModels rgb;
     NirModels nir;
+    void start(const uint16_t* seed) {
+        rgb.reset();
+        nir.reset();
+        std::copy(seed, seed + 4, last);
+        unused = false;
+    }
 };
 
 // RGB as LASzip codes it: which of the six bytes changed (bit 6: the colour is not grey), then the
@@ -881,11 +827,11 @@ public:
     }
     void init(const uint8_t* raw, uint32_t& context) override {
         uint16_t seed[4] = {ld16(raw), ld16(raw + 2), ld16(raw + 4), uint16_t(m_nir ? ld16(raw + 6) : 0)};
-        m_ctx.startChunk(context, [&](ColorContext& c, ColorContext*) { start(c, seed); });
+        m_ctx.startChunk(context, [&](ColorContext& c, ColorContext*) { c.start(seed); });
     }
     void read(uint8_t* out, uint32_t& context) override {
         ColorContext* owner = nullptr;
-        ColorContext& c = m_ctx.follow(context, owner, [&](ColorContext& fresh, ColorContext* from) { start(fresh, from->last); });
+        ColorContext& c = m_ctx.follow(context, owner, [](ColorContext& fresh, ColorContext* from) { fresh.start(from->last); });
         uint16_t* last = owner->last;
         uint16_t v[4];
         if (m_layers[0].active) {
@@ -908,12 +854,6 @@ public:
     }
 
 private:
-    static void start(ColorContext& c, const uint16_t* seed) {
-        c.rgb.reset();
-        c.nir.reset();
-        std::copy(seed, seed + 4, c.last);
-        c.unused = false;
-    }
     bool m_nir;
     FollowerContexts<ColorContext> m_ctx;
 };
@@ -927,11 +867,11 @@ public:
             l.changed = false;
         }
         uint16_t seed[4] = {ld16(raw), ld16(raw + 2), ld16(raw + 4), uint16_t(m_nir ? ld16(raw + 6) : 0)};
-        m_ctx.startChunk(context, [&](ColorContext& c, ColorContext*) { start(c, seed); });
+        m_ctx.startChunk(context, [&](ColorContext& c, ColorContext*) { c.start(seed); });
     }
     void write(const uint8_t* item, uint32_t& context) override {
         ColorContext* owner = nullptr;
-        ColorContext& c = m_ctx.follow(context, owner, [&](ColorContext& fresh, ColorContext* from) { start(fresh, from->last); });
+        ColorContext& c = m_ctx.follow(context, owner, [](ColorContext& fresh, ColorContext* from) { fresh.start(from->last); });
         uint16_t* last = owner->last;
         const uint16_t cur[4] = {ld16(item), ld16(item + 2), ld16(item + 4), uint16_t(m_nir ? ld16(item + 6) : 0)};
         if (encodeRgb(m_layers[0].enc, c.rgb, last, cur)) m_layers[0].changed = true;
@@ -947,12 +887,6 @@ public:
     }
 
 private:
-    static void start(ColorContext& c, const uint16_t* seed) {
-        c.rgb.reset();
-        c.nir.reset();
-        std::copy(seed, seed + 4, c.last);
-        c.unused = false;
-    }
     bool m_nir;
     FollowerContexts<ColorContext> m_ctx;
 };
@@ -962,7 +896,13 @@ private:
 struct BytesContext {
     bool unused = true;
     std::vector<uint8_t> last;
-    std::vector<SymbolModel> models;
+    std::vector<SymbolModel> models;  // one per byte
+    void start(const uint8_t* seed, uint32_t count) {
+        if (models.empty()) models.assign(count, SymbolModel(256));
+        for (auto& m : models) m.reset();
+        last.assign(seed, seed + count);
+        unused = false;
+    }
 };
 
 class BytesReader final : public ItemReader {
@@ -971,11 +911,11 @@ public:
         for (uint32_t i = 0; i < count; ++i) addLayer(kLayerExtraBytes, "extra bytes");
     }
     void init(const uint8_t* raw, uint32_t& context) override {
-        m_ctx.startChunk(context, [&](BytesContext& c, BytesContext*) { start(c, raw); });
+        m_ctx.startChunk(context, [&](BytesContext& c, BytesContext*) { c.start(raw, m_count); });
     }
     void read(uint8_t* out, uint32_t& context) override {
         BytesContext* owner = nullptr;
-        BytesContext& c = m_ctx.follow(context, owner, [&](BytesContext& fresh, BytesContext* from) { start(fresh, from->last.data()); });
+        BytesContext& c = m_ctx.follow(context, owner, [&](BytesContext& fresh, BytesContext* from) { fresh.start(from->last.data(), m_count); });
         uint8_t* last = owner->last.data();
         for (uint32_t i = 0; i < m_count; ++i) {
             if (m_layers[i].active) last[i] = uint8_t(last[i] + m_layers[i].dec.decodeSymbol(c.models[i]));
@@ -984,12 +924,6 @@ public:
     }
 
 private:
-    void start(BytesContext& c, const uint8_t* seed) {
-        if (c.models.empty()) c.models.assign(m_count, SymbolModel(256));
-        for (auto& m : c.models) m.reset();
-        c.last.assign(seed, seed + m_count);
-        c.unused = false;
-    }
     uint32_t m_count;
     FollowerContexts<BytesContext> m_ctx;
 };
@@ -1002,11 +936,11 @@ public:
             l.enc.restart();
             l.changed = false;
         }
-        m_ctx.startChunk(context, [&](BytesContext& c, BytesContext*) { start(c, raw); });
+        m_ctx.startChunk(context, [&](BytesContext& c, BytesContext*) { c.start(raw, m_count); });
     }
     void write(const uint8_t* item, uint32_t& context) override {
         BytesContext* owner = nullptr;
-        BytesContext& c = m_ctx.follow(context, owner, [&](BytesContext& fresh, BytesContext* from) { start(fresh, from->last.data()); });
+        BytesContext& c = m_ctx.follow(context, owner, [&](BytesContext& fresh, BytesContext* from) { fresh.start(from->last.data(), m_count); });
         uint8_t* last = owner->last.data();
         for (uint32_t i = 0; i < m_count; ++i) {
             const uint8_t d = uint8_t(item[i] - last[i]);
@@ -1019,12 +953,6 @@ public:
     }
 
 private:
-    void start(BytesContext& c, const uint8_t* seed) {
-        if (c.models.empty()) c.models.assign(m_count, SymbolModel(256));
-        for (auto& m : c.models) m.reset();
-        c.last.assign(seed, seed + m_count);
-        c.unused = false;
-    }
     uint32_t m_count;
     FollowerContexts<BytesContext> m_ctx;
 };

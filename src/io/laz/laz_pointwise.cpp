@@ -11,6 +11,7 @@
 
 #include "io/laz/arithmetic_coder.h"
 #include "io/laz/integer_compressor.h"
+#include "io/laz/streaming_median.h"
 
 #include <array>
 #include <cstring>
@@ -60,66 +61,6 @@ constexpr uint8_t kReturnMap[8][8] = {
 // Height context: how far a return is from the last return of its pulse, |n - r|.
 inline uint32_t returnLevel(uint32_t n, uint32_t r) { return n > r ? n - r : r - n; }
 
-/// Running median of the last five values (x/y differences per return context).
-struct Median5 {
-    int32_t v[5];
-    bool high;
-    void reset() {
-        v[0] = v[1] = v[2] = v[3] = v[4] = 0;
-        high = true;
-    }
-    int32_t get() const { return v[2]; }
-    // Insert keeping the array sorted, dropping alternately the largest and the smallest value.
-    void add(int32_t x) {
-        if (high) {
-            if (x < v[2]) {
-                v[4] = v[3];
-                v[3] = v[2];
-                if (x < v[0]) {
-                    v[2] = v[1];
-                    v[1] = v[0];
-                    v[0] = x;
-                } else if (x < v[1]) {
-                    v[2] = v[1];
-                    v[1] = x;
-                } else {
-                    v[2] = x;
-                }
-            } else {
-                if (x < v[3]) {
-                    v[4] = v[3];
-                    v[3] = x;
-                } else {
-                    v[4] = x;
-                }
-                high = false;
-            }
-        } else {
-            if (v[2] < x) {
-                v[0] = v[1];
-                v[1] = v[2];
-                if (v[4] < x) {
-                    v[2] = v[3];
-                    v[3] = v[4];
-                    v[4] = x;
-                } else if (v[3] < x) {
-                    v[2] = v[3];
-                    v[3] = x;
-                } else {
-                    v[2] = x;
-                }
-            } else {
-                if (v[1] < x) {
-                    v[0] = v[1];
-                    v[1] = x;
-                } else {
-                    v[0] = x;
-                }
-                high = true;
-            }
-        }
-    }
-};
 
 /// 256 symbol models indexed by the previous value of a byte, created on first use (most files
 /// use a handful of classifications / flag bytes).
