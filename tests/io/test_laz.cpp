@@ -5,6 +5,7 @@
 #include "common/oracles.h"
 #include "common/sha256.h"
 #include "common/temp_dir.h"
+#include "io_test_util.h"
 #include "io/laz/arithmetic_coder.h"
 #include "io/laz/integer_compressor.h"
 #include "io/laz/laz_point_cloud.h"
@@ -24,19 +25,14 @@ using namespace fenestra;
 using namespace fenestra::laz;
 using fenestra::test::sha256Hex;
 using fenestra::test::TempDir;
+using fenestra::test::messageOf;
+using fenestra::test::readBytes;
+using fenestra::test::writeBytes;
 
 namespace {
 
 const std::string kLazData = std::string(FENESTRA_SHARED_DATA) + "/laz";
 
-std::string readFile(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(f), {});
-}
-void writeFile(const std::string& path, const std::string& bytes) {
-    std::ofstream f(path, std::ios::binary);
-    f.write(bytes.data(), std::streamsize(bytes.size()));
-}
 template <class T>
 T peek(const std::string& s, std::size_t at) {
     T v;
@@ -120,20 +116,6 @@ LasHeader headerFor(int pdrf, int extra) {
 }
 
 std::string shaOf(const std::vector<uint8_t>& v) { return sha256Hex(v.data(), v.size()); }
-
-template <class E, class F>
-std::string messageOf(F&& f) {
-    try {
-        f();
-    } catch (const E& e) {
-        return e.what();
-    } catch (const std::exception& e) {
-        ADD_FAILURE() << "wrong exception type: " << e.what();
-        return {};
-    }
-    ADD_FAILURE() << "no exception";
-    return {};
-}
 
 }  // namespace
 
@@ -282,7 +264,7 @@ TEST(LazSharedData, TwinsComparePointByPoint) {
     for (const auto& [laz, las] : twins) {
         const LazReader r(kLazData + "/" + laz);
         const std::vector<uint8_t> got = r.decodeAll(1);
-        const std::string twin = readFile(kLazData + "/" + las);
+        const std::string twin = readBytes(kLazData + "/" + las);
         const uint32_t off = peek<uint32_t>(twin, 96);
         const uint16_t len = peek<uint16_t>(twin, 105);
         ASSERT_EQ(len, r.header().recordLength) << laz;
@@ -411,7 +393,7 @@ Sample makeSample(const TempDir& dir, bool variable = false) {
     opt.chunkSize = 4000;
     opt.variableChunks = variable;
     writeLaz(dir.file("sample.laz"), headerFor(3, 0), s.records.data(), 10000, {}, opt);
-    s.bytes = readFile(dir.file("sample.laz"));
+    s.bytes = readBytes(dir.file("sample.laz"));
     return s;
 }
 }  // namespace
@@ -423,7 +405,7 @@ TEST(LazDamage, TruncationAtManyOffsetsGivesErrorsOrTheCompletePrefix) {
     const std::size_t len = 34;
     int refused = 0, partial = 0;
     for (std::size_t cut = 0; cut < s.bytes.size(); cut += 1 + cut / 40) {
-        writeFile(path, s.bytes.substr(0, cut));
+        writeBytes(path, s.bytes.substr(0, cut));
         try {
             const LazReader r(path);
             // Opened: what is listed must decode to exactly the original records.
@@ -449,7 +431,7 @@ TEST(LazDamage, TableOffsetOutsideTheFileIsRecoveredByWalkingFixedChunks) {
     Sample s = makeSample(dir);
     const uint32_t pointOffset = peek<uint32_t>(s.bytes, 96);
     patch<int64_t>(s.bytes, pointOffset, int64_t(s.bytes.size()) + 1000);
-    writeFile(dir.file("t.laz"), s.bytes);
+    writeBytes(dir.file("t.laz"), s.bytes);
     const LazReader r(dir.file("t.laz"));
     // Every chunk is found again by walking; the table problem alone is not damage.
     EXPECT_EQ(r.readablePoints(), 10000u);
@@ -462,7 +444,7 @@ TEST(LazDamage, VariableChunksWithoutTableAreReportedNotGuessed) {
     Sample s = makeSample(dir, true);
     const uint32_t pointOffset = peek<uint32_t>(s.bytes, 96);
     patch<int64_t>(s.bytes, pointOffset, 0);
-    writeFile(dir.file("v.laz"), s.bytes);
+    writeBytes(dir.file("v.laz"), s.bytes);
     const LazReader r(dir.file("v.laz"));
     EXPECT_EQ(r.readablePoints(), 0u);
     EXPECT_NE(r.damage().find("chunk table offset 0 (stored at byte " + std::to_string(pointOffset) + ") lies outside the file"), std::string::npos)
@@ -480,7 +462,7 @@ TEST(LazDamage, WrongPointCountInTheHeader) {
         // holds 2000, which its decoder notices. info still reads the first two chunks.
         Sample s = makeSample(dir);
         patch<uint32_t>(s.bytes, 107, 12000);
-        writeFile(dir.file("more.laz"), s.bytes);
+        writeBytes(dir.file("more.laz"), s.bytes);
         const std::string msg = messageOf<ParseError>([&] { readPointCloud(dir.file("more.laz")); });
         EXPECT_NE(msg.find("more.laz: chunk 2 at byte "), std::string::npos) << msg;
         EXPECT_NE(msg.find("chunk data ends inside point 2000 of 4000"), std::string::npos) << msg;
@@ -491,7 +473,7 @@ TEST(LazDamage, WrongPointCountInTheHeader) {
     // Variable chunks: the table's counts disagree with the header.
     Sample s = makeSample(dir, true);
     patch<uint32_t>(s.bytes, 107, 12000);
-    writeFile(dir.file("morev.laz"), s.bytes);
+    writeBytes(dir.file("morev.laz"), s.bytes);
     {
         const LazReader r(dir.file("morev.laz"));
         EXPECT_EQ(r.readablePoints(), 10000u);
@@ -500,7 +482,7 @@ TEST(LazDamage, WrongPointCountInTheHeader) {
         EXPECT_EQ(shaOf(r.decodeAll()), shaOf(s.records));
     }
     patch<uint32_t>(s.bytes, 107, 9000);  // fewer: the first 9000 are what the header covers
-    writeFile(dir.file("lessv.laz"), s.bytes);
+    writeBytes(dir.file("lessv.laz"), s.bytes);
     const LazReader r(dir.file("lessv.laz"));
     EXPECT_EQ(r.readablePoints(), 9000u);
     const std::vector<uint8_t> got = r.decodeAll();
@@ -519,7 +501,7 @@ TEST(LazDamage, FlippedBytesInAChunkNeverCrashAndStayInTheirChunk) {
     for (int trial = 0; trial < 40; ++trial) {
         std::string b = s.bytes;
         for (int k = 0; k < 1 + trial % 4; ++k) b[c1.offset + 10 + rng() % (c1.byteSize - 20)] ^= char(1 + rng() % 255);
-        writeFile(path, b);
+        writeBytes(path, b);
         const LazReader r(path);
         try {
             const std::vector<uint8_t> got = r.decodeAll(2);
@@ -542,15 +524,15 @@ TEST(LazDamage, UnknownCompressorAndBadItemsAreUnsupported) {
     ASSERT_EQ(peek<uint16_t>(s.bytes, vlrPayload), 2);
     std::string b = s.bytes;
     patch<uint16_t>(b, vlrPayload, 7);
-    writeFile(dir.file("c7.laz"), b);
+    writeBytes(dir.file("c7.laz"), b);
     EXPECT_NE(messageOf<UnsupportedError>([&] { LazReader r(dir.file("c7.laz")); }).find("c7.laz: unknown LAZ compressor 7"), std::string::npos);
     b = s.bytes;
     patch<uint16_t>(b, vlrPayload + 34 + 6 * 1 + 4, 9);  // GPSTIME11 version 9
-    writeFile(dir.file("v9.laz"), b);
+    writeBytes(dir.file("v9.laz"), b);
     EXPECT_NE(messageOf<UnsupportedError>([&] { readPointCloud(dir.file("v9.laz")); }).find("LAZ item 1 is GPSTIME11 version 9"), std::string::npos);
     b = s.bytes;
     patch<uint16_t>(b, vlrPayload + 34 + 6 * 2 + 2, 8);  // RGB12 claims 8 bytes: items no longer cover the record
-    writeFile(dir.file("sz.laz"), b);
+    writeBytes(dir.file("sz.laz"), b);
     EXPECT_NE(messageOf<ParseError>([&] { LazReader r(dir.file("sz.laz")); }).find("LASzip items cover 36 bytes per point, the header says 34"),
               std::string::npos);
 }

@@ -125,26 +125,10 @@ public:
             uint32_t upper = readBits(bits) << 16;
             return upper | lower;
         }
-        m_length >>= bits;
-        uint32_t sym = m_value / m_length;
-        m_value -= m_length * sym;
-        if (m_length < kAcMinLength) renormalize();
-        return sym;
+        return readRaw(bits);
     }
-    uint32_t readBit() {
-        m_length >>= 1;
-        uint32_t sym = m_value / m_length;
-        m_value -= m_length * sym;
-        if (m_length < kAcMinLength) renormalize();
-        return sym;
-    }
-    uint32_t readShort() {
-        m_length >>= 16;
-        uint32_t sym = m_value / m_length;
-        m_value -= m_length * sym;
-        if (m_length < kAcMinLength) renormalize();
-        return sym & 0xFFFFu;  // corrupt input can make sym exceed 16 bits
-    }
+    uint32_t readBit() { return readRaw(1); }
+    uint32_t readShort() { return readRaw(16) & 0xFFFFu; }  // corrupt input can make it exceed 16 bits
     uint32_t readInt() {
         uint32_t lower = readShort();
         uint32_t upper = readShort();
@@ -169,6 +153,14 @@ public:
     }
 
 private:
+    // `bits` (<= 19) raw bits: the interval is split into 2^bits equal parts.
+    uint32_t readRaw(uint32_t bits) {
+        m_length >>= bits;
+        const uint32_t sym = m_value / m_length;
+        m_value -= m_length * sym;
+        if (m_length < kAcMinLength) renormalize();
+        return sym;
+    }
     uint8_t nextByte() {
         if (m_cur < m_end) return *m_cur++;
         m_overran = true;
@@ -233,13 +225,7 @@ public:
         if (m_length < kAcMinLength) renormalize();
     }
     void writeBit(uint32_t bit) { writeBits(1, bit); }
-    void writeShort(uint32_t value) {
-        uint32_t initBase = m_base;
-        m_length >>= 16;
-        m_base += value * m_length;
-        if (initBase > m_base) propagateCarry();
-        if (m_length < kAcMinLength) renormalize();
-    }
+    void writeShort(uint32_t value) { writeBits(16, value); }
     void writeInt(uint32_t value) {
         writeShort(value & 0xFFFFu);
         writeShort(value >> 16);

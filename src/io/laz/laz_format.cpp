@@ -12,12 +12,6 @@ namespace fenestra::laz {
 namespace {
 
 template <class T>
-T load(const uint8_t* p) {
-    T v;
-    std::memcpy(&v, p, sizeof(T));
-    return v;
-}
-template <class T>
 void put(std::vector<uint8_t>& out, T v) {
     const std::size_t at = out.size();
     out.resize(at + sizeof(T));
@@ -48,21 +42,21 @@ LaszipVlr parseLaszipVlr(const uint8_t* d, std::size_t size, const std::string& 
     auto where = [&](uint64_t rel) { return "byte " + std::to_string(fileOffset + rel); };
     if (size < 34) throw ParseError(path, where(0), "LASzip VLR has " + std::to_string(size) + " bytes, needs at least 34");
     LaszipVlr v;
-    v.compressor = load<uint16_t>(d);
-    v.coder = load<uint16_t>(d + 2);
+    v.compressor = loadLE<uint16_t>(d);
+    v.coder = loadLE<uint16_t>(d + 2);
     v.versionMajor = d[4];
     v.versionMinor = d[5];
-    v.revision = load<uint16_t>(d + 6);
-    v.options = load<uint32_t>(d + 8);
-    v.chunkSize = load<uint32_t>(d + 12);
-    v.numSpecialEvlrs = load<int64_t>(d + 16);
-    v.offsetSpecialEvlrs = load<int64_t>(d + 24);
-    const uint16_t n = load<uint16_t>(d + 32);
+    v.revision = loadLE<uint16_t>(d + 6);
+    v.options = loadLE<uint32_t>(d + 8);
+    v.chunkSize = loadLE<uint32_t>(d + 12);
+    v.numSpecialEvlrs = loadLE<int64_t>(d + 16);
+    v.offsetSpecialEvlrs = loadLE<int64_t>(d + 24);
+    const uint16_t n = loadLE<uint16_t>(d + 32);
     if (size < 34u + 6u * n)
         throw ParseError(path, where(32), "LASzip VLR lists " + std::to_string(n) + " items but has room for " + std::to_string((size - 34) / 6));
     for (uint16_t i = 0; i < n; ++i) {
         const uint8_t* p = d + 34 + 6 * i;
-        v.items.push_back({load<uint16_t>(p), load<uint16_t>(p + 2), load<uint16_t>(p + 4)});
+        v.items.push_back({loadLE<uint16_t>(p), loadLE<uint16_t>(p + 2), loadLE<uint16_t>(p + 4)});
     }
     if (v.compressor < 1 || v.compressor > 3)
         throw UnsupportedError(path, "unknown LAZ compressor " + std::to_string(v.compressor) +
@@ -129,28 +123,28 @@ LasHeader parseLasHeader(const uint8_t* d, std::size_t size, const std::string& 
     LasHeader h;
     h.versionMajor = d[24];
     h.versionMinor = d[25];
-    h.headerSize = load<uint16_t>(d + 94);
-    h.pointOffset = load<uint32_t>(d + 96);
-    h.numVlrs = load<uint32_t>(d + 100);
+    h.headerSize = loadLE<uint16_t>(d + 94);
+    h.pointOffset = loadLE<uint32_t>(d + 96);
+    h.numVlrs = loadLE<uint32_t>(d + 100);
     h.formatByte = d[104];
     h.pdrf = h.formatByte & 0x3F;
-    h.recordLength = load<uint16_t>(d + 105);
-    h.legacyPointCount = load<uint32_t>(d + 107);
+    h.recordLength = loadLE<uint16_t>(d + 105);
+    h.legacyPointCount = loadLE<uint32_t>(d + 107);
     h.pointCount = h.legacyPointCount;
     for (int i = 0; i < 3; ++i) {
-        h.scale[i] = load<double>(d + 131 + 8 * i);
-        h.offset[i] = load<double>(d + 155 + 8 * i);
-        h.maxXYZ[i] = load<double>(d + 179 + 16 * i);
-        h.minXYZ[i] = load<double>(d + 187 + 16 * i);
+        h.scale[i] = loadLE<double>(d + 131 + 8 * i);
+        h.offset[i] = loadLE<double>(d + 155 + 8 * i);
+        h.maxXYZ[i] = loadLE<double>(d + 179 + 16 * i);
+        h.minXYZ[i] = loadLE<double>(d + 187 + 16 * i);
     }
     if (h.versionMajor != 1 || h.versionMinor > 5)
         throw UnsupportedError(path, "LAS version " + std::to_string(h.versionMajor) + "." + std::to_string(h.versionMinor) + " is not supported");
     if (h.headerSize < 227 || h.headerSize > size) throw ParseError(path, "byte 94", "bad LAS header size " + std::to_string(h.headerSize));
     if (h.versionMinor >= 4 && h.headerSize >= 375) {
-        const uint64_t count64 = load<uint64_t>(d + 247);
+        const uint64_t count64 = loadLE<uint64_t>(d + 247);
         if (count64 != 0 || h.pointCount == 0) h.pointCount = count64;
-        h.evlrOffset = load<uint64_t>(d + 235);
-        h.numEvlrs = load<uint32_t>(d + 243);
+        h.evlrOffset = loadLE<uint64_t>(d + 235);
+        h.numEvlrs = loadLE<uint32_t>(d + 243);
     }
     if (h.pointOffset < h.headerSize) throw ParseError(path, "byte 96", "offset to point data " + std::to_string(h.pointOffset) + " lies inside the header");
     return h;

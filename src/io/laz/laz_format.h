@@ -35,12 +35,25 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace fenestra::laz {
+
+/// Little-endian field access (LAS and LAZ are little-endian; so are the machines we build for).
+template <class T>
+inline T loadLE(const uint8_t* p) {
+    T v;
+    std::memcpy(&v, p, sizeof(T));
+    return v;
+}
+template <class T>
+inline void storeLE(uint8_t* p, T v) {
+    std::memcpy(p, &v, sizeof(T));
+}
 
 /// LASzip item types (the `type` of an item in the LASzip VLR).
 enum class ItemType : uint16_t {

@@ -15,11 +15,6 @@
 namespace fenestra::laz {
 namespace {
 
-template <class T>
-void poke(uint8_t* p, T v) {
-    std::memcpy(p, &v, sizeof(T));
-}
-
 std::vector<std::string> propertiesOf(int pdrf, const LazReader& r) {
     std::vector<std::string> props{"x", "y", "z", "intensity", "return_number", "number_of_returns", "classification"};
     if (pdrf == 1 || pdrf >= 3) props.push_back("gps_time");
@@ -91,25 +86,25 @@ void writeLazPointCloud(const std::string& path, const PointCloud& cloud) {
             const std::size_t i = start + j;
             uint8_t* r = recs.data() + j * recordLength;
             const glm::dvec3 w = cloud.world(i);
-            for (int a = 0; a < 3; ++a) poke<int32_t>(r + 4 * a, int32_t(std::llround((w[a] - h.offset[a]) / h.scale[a])));
+            for (int a = 0; a < 3; ++a) storeLE<int32_t>(r + 4 * a, int32_t(std::llround((w[a] - h.offset[a]) / h.scale[a])));
             const float inten = cloud.hasIntensity() ? cloud.intensity[i] : 0.0f;
-            poke<uint16_t>(r + 12, uint16_t(std::clamp(std::lround(inten), 0L, 65535L)));
+            storeLE<uint16_t>(r + 12, uint16_t(std::clamp(std::lround(inten), 0L, 65535L)));
             const long rn = ret ? std::clamp(std::lround(ret->values[i]), 0L, 7L) : 1L;
             const long nr = num ? std::clamp(std::lround(num->values[i]), 0L, 7L) : 1L;
             r[14] = uint8_t(rn | (nr << 3));
             r[15] = cls ? uint8_t(std::clamp(std::lround(cls->values[i]), 0L, 31L)) : 0;
             std::size_t off = 20;
             if (gps) {
-                poke<double>(r + off, double(gps->values[i]));
+                storeLE<double>(r + off, double(gps->values[i]));
                 off += 8;
             }
             if (rgb) {
-                for (int c = 0; c < 3; ++c) poke<uint16_t>(r + off + 2 * c, uint16_t(cloud.colors[i][c] * 257));
+                for (int c = 0; c < 3; ++c) storeLE<uint16_t>(r + off + 2 * c, uint16_t(cloud.colors[i][c] * 257));
                 off += 6;
             }
             for (std::size_t k = 0; k < extras.size(); ++k) {
                 const float v = extras[k].second ? extras[k].second[i] : cloud.normals[i][int(k)];
-                poke<float>(r + off + 4 * k, v);
+                storeLE<float>(r + off + 4 * k, v);
             }
         }
         writer.write(recs.data(), m);

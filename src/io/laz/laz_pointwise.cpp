@@ -865,54 +865,37 @@ public:
     uint32_t recordLength() const { return m_recordLength; }
 
     void init(const uint8_t* rec) {
-        for (const ItemSlot& s : m_slots) {
-            const uint8_t* p = rec + s.offset;
-            switch (s.op) {
-                case Op::Point10V1: m_p10v1->init(p); break;
-                case Op::GpsV1: m_gpsv1->init(p); break;
-                case Op::RgbV1: m_rgbv1->init(p); break;
-                case Op::ByteV1: m_bytev1->init(p); break;
-                case Op::Wave13: m_wave->init(p); break;
-                case Op::Point10V2: m_p10v2->init(p); break;
-                case Op::GpsV2: m_gpsv2->init(p); break;
-                case Op::RgbV2: m_rgbv2->init(p); break;
-                case Op::ByteV2: m_bytev2->init(p); break;
-            }
-        }
+        forEachItem([&](auto& item, uint32_t off) { item.init(rec + off); });
     }
-
     void decode(ArithmeticDecoder& dec, uint8_t* rec) {
-        for (const ItemSlot& s : m_slots) {
-            uint8_t* p = rec + s.offset;
-            switch (s.op) {
-                case Op::Point10V1: m_p10v1->decode(dec, p); break;
-                case Op::GpsV1: m_gpsv1->decode(dec, p); break;
-                case Op::RgbV1: m_rgbv1->decode(dec, p); break;
-                case Op::ByteV1: m_bytev1->decode(dec, p); break;
-                case Op::Wave13: m_wave->decode(dec, p); break;
-                case Op::Point10V2: m_p10v2->decode(dec, p); break;
-                case Op::GpsV2: m_gpsv2->decode(dec, p); break;
-                case Op::RgbV2: m_rgbv2->decode(dec, p); break;
-                case Op::ByteV2: m_bytev2->decode(dec, p); break;
-            }
-        }
+        forEachItem([&](auto& item, uint32_t off) { item.decode(dec, rec + off); });
     }
-
     void encode(ArithmeticEncoder& enc, const uint8_t* rec) {
-        for (const ItemSlot& s : m_slots) {
-            const uint8_t* p = rec + s.offset;
-            switch (s.op) {
-                case Op::Wave13: m_wave->encode(enc, p); break;
-                case Op::Point10V2: m_p10v2->encode(enc, p); break;
-                case Op::GpsV2: m_gpsv2->encode(enc, p); break;
-                case Op::RgbV2: m_rgbv2->encode(enc, p); break;
-                case Op::ByteV2: m_bytev2->encode(enc, p); break;
-                default: break;  // refused by the constructor
-            }
-        }
+        // Version 1 items have no encoder; the constructor refused them for encoding.
+        forEachItem([&](auto& item, uint32_t off) {
+            if constexpr (requires { item.encode(enc, rec); }) item.encode(enc, rec + off);
+        });
     }
 
 private:
+    // The one place that maps an op to its codec; `fn(codec, offset)` is inlined per type.
+    template <class Fn>
+    void forEachItem(Fn&& fn) {
+        for (const ItemSlot& s : m_slots) {
+            switch (s.op) {
+                case Op::Point10V1: fn(*m_p10v1, s.offset); break;
+                case Op::GpsV1: fn(*m_gpsv1, s.offset); break;
+                case Op::RgbV1: fn(*m_rgbv1, s.offset); break;
+                case Op::ByteV1: fn(*m_bytev1, s.offset); break;
+                case Op::Wave13: fn(*m_wave, s.offset); break;
+                case Op::Point10V2: fn(*m_p10v2, s.offset); break;
+                case Op::GpsV2: fn(*m_gpsv2, s.offset); break;
+                case Op::RgbV2: fn(*m_rgbv2, s.offset); break;
+                case Op::ByteV2: fn(*m_bytev2, s.offset); break;
+            }
+        }
+    }
+
     std::vector<ItemSlot> m_slots;
     uint32_t m_recordLength = 0;
     std::unique_ptr<Point10V1> m_p10v1;

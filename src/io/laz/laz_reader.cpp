@@ -20,13 +20,6 @@
 namespace fenestra::laz {
 namespace {
 
-template <class T>
-T load(const uint8_t* p) {
-    T v;
-    std::memcpy(&v, p, sizeof(T));
-    return v;
-}
-
 std::string fixedString(const uint8_t* p, std::size_t n) {
     std::size_t len = 0;
     while (len < n && p[len] != 0) ++len;
@@ -63,8 +56,8 @@ LazReader::LazReader(const std::string& path) : m_path(path) {
             const uint8_t* p = vlrBytes.data() + pos;
             VlrRef ref;
             ref.userId = fixedString(p + 2, 16);
-            ref.recordId = load<uint16_t>(p + 18);
-            ref.payloadSize = load<uint16_t>(p + 20);
+            ref.recordId = loadLE<uint16_t>(p + 18);
+            ref.payloadSize = loadLE<uint16_t>(p + 20);
             ref.description = fixedString(p + 22, 32);
             ref.payloadOffset = m_header.headerSize + pos + 54;
             if (pos + 54 + ref.payloadSize > vlrBytes.size())
@@ -90,8 +83,8 @@ LazReader::LazReader(const std::string& path) : m_path(path) {
             const std::vector<uint8_t> h = readBytes(epos, 60);
             VlrRef ref;
             ref.userId = fixedString(h.data() + 2, 16);
-            ref.recordId = load<uint16_t>(h.data() + 18);
-            ref.payloadSize = load<uint64_t>(h.data() + 20);
+            ref.recordId = loadLE<uint16_t>(h.data() + 18);
+            ref.payloadSize = loadLE<uint64_t>(h.data() + 20);
             ref.description = fixedString(h.data() + 28, 32);
             ref.payloadOffset = epos + 60;
             ref.extended = true;
@@ -155,10 +148,10 @@ void LazReader::readChunkTable() {
         return;
     }
     const uint64_t chunksStart = dataStart + 8;
-    int64_t tableOffset = load<int64_t>(readBytes(dataStart, 8).data());
+    int64_t tableOffset = loadLE<int64_t>(readBytes(dataStart, 8).data());
     if (tableOffset == -1 && m_fileSize >= 8) {
         // A writer that could not seek back stores the table's offset in the file's last 8 bytes.
-        tableOffset = load<int64_t>(readBytes(m_fileSize - 8, 8).data());
+        tableOffset = loadLE<int64_t>(readBytes(m_fileSize - 8, 8).data());
     }
     std::string problem;
     std::vector<ChunkInfo> chunks;
@@ -168,7 +161,7 @@ void LazReader::readChunkTable() {
     } else {
         const uint64_t tpos = uint64_t(tableOffset);
         const std::vector<uint8_t> th = readBytes(tpos, 8);
-        const uint32_t version = load<uint32_t>(th.data()), count = load<uint32_t>(th.data() + 4);
+        const uint32_t version = loadLE<uint32_t>(th.data()), count = loadLE<uint32_t>(th.data() + 4);
         if (version != 0) {
             problem = "chunk table at byte " + std::to_string(tpos) + " has version " + std::to_string(version) + " (expected 0)";
         } else if (count == 0 || count > total || count > (tpos - chunksStart)) {

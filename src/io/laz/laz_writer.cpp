@@ -14,11 +14,6 @@
 namespace fenestra::laz {
 namespace {
 
-template <class T>
-void poke(uint8_t* p, T v) {
-    std::memcpy(p, &v, sizeof(T));
-}
-
 void putFixed(uint8_t* p, const std::string& s, std::size_t n) {
     std::memset(p, 0, n);
     std::memcpy(p, s.data(), std::min(n, s.size()));
@@ -68,10 +63,10 @@ void LazWriter::writeHeaderAndVlrs() {
     put(h.data(), h.size());
     auto putVlr = [&](const std::string& user, uint16_t id, const std::string& desc, const std::vector<uint8_t>& payload) {
         uint8_t vh[54];
-        poke<uint16_t>(vh, 0);
+        storeLE<uint16_t>(vh, 0);
         putFixed(vh + 2, user, 16);
-        poke<uint16_t>(vh + 18, id);
-        poke<uint16_t>(vh + 20, uint16_t(payload.size()));
+        storeLE<uint16_t>(vh + 18, id);
+        storeLE<uint16_t>(vh + 20, uint16_t(payload.size()));
         putFixed(vh + 22, desc, 32);
         put(vh, 54);
         put(payload.data(), payload.size());
@@ -156,25 +151,25 @@ void LazWriter::finish() {
     h[25] = m_header.versionMinor;
     putFixed(h.data() + 26, "Fenestra", 32);
     putFixed(h.data() + 58, "Fenestra LAZ writer", 32);
-    poke<uint16_t>(h.data() + 94, m_header.headerSize);
-    poke<uint32_t>(h.data() + 96, m_header.pointOffset);
-    poke<uint32_t>(h.data() + 100, m_header.numVlrs);
+    storeLE<uint16_t>(h.data() + 94, m_header.headerSize);
+    storeLE<uint32_t>(h.data() + 96, m_header.pointOffset);
+    storeLE<uint32_t>(h.data() + 100, m_header.numVlrs);
     h[104] = uint8_t(m_header.pdrf | 0x80);  // bit 7: compressed (LASzip's convention)
-    poke<uint16_t>(h.data() + 105, m_header.recordLength);
+    storeLE<uint16_t>(h.data() + 105, m_header.recordLength);
     const bool legacyFits = m_header.pdrf <= 5 && m_points <= std::numeric_limits<uint32_t>::max();
-    poke<uint32_t>(h.data() + 107, legacyFits ? uint32_t(m_points) : 0u);
-    for (int r = 0; r < 5; ++r) poke<uint32_t>(h.data() + 111 + 4 * r, legacyFits ? uint32_t(std::min<uint64_t>(m_returns[r], UINT32_MAX)) : 0u);
+    storeLE<uint32_t>(h.data() + 107, legacyFits ? uint32_t(m_points) : 0u);
+    for (int r = 0; r < 5; ++r) storeLE<uint32_t>(h.data() + 111 + 4 * r, legacyFits ? uint32_t(std::min<uint64_t>(m_returns[r], UINT32_MAX)) : 0u);
     for (int a = 0; a < 3; ++a) {
-        poke<double>(h.data() + 131 + 8 * a, m_header.scale[a]);
-        poke<double>(h.data() + 155 + 8 * a, m_header.offset[a]);
+        storeLE<double>(h.data() + 131 + 8 * a, m_header.scale[a]);
+        storeLE<double>(h.data() + 155 + 8 * a, m_header.offset[a]);
         const double lo = m_points ? m_min[a] * m_header.scale[a] + m_header.offset[a] : 0.0;
         const double hi = m_points ? m_max[a] * m_header.scale[a] + m_header.offset[a] : 0.0;
-        poke<double>(h.data() + 179 + 16 * a, hi);
-        poke<double>(h.data() + 187 + 16 * a, lo);
+        storeLE<double>(h.data() + 179 + 16 * a, hi);
+        storeLE<double>(h.data() + 187 + 16 * a, lo);
     }
     if (m_header.headerSize >= 375) {
-        poke<uint64_t>(h.data() + 247, m_points);
-        for (int r = 0; r < 15; ++r) poke<uint64_t>(h.data() + 255 + 8 * r, m_returns[r]);
+        storeLE<uint64_t>(h.data() + 247, m_points);
+        for (int r = 0; r < 15; ++r) storeLE<uint64_t>(h.data() + 255 + 8 * r, m_returns[r]);
     }
     if (std::fseek(m_file, 0, SEEK_SET) != 0) throw IoError(m_path, "seek failed");
     if (std::fwrite(h.data(), 1, h.size(), m_file) != h.size()) throw IoError(m_path, "write failed");
