@@ -44,38 +44,6 @@ struct Box {
     std::string kind;  // "window" / "door", or a template size for the synthetic truth
 };
 
-double pct(std::vector<double> v, double q) {
-    const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5));
-    std::nth_element(v.begin(), v.begin() + static_cast<long>(i), v.end());
-    return v[i];
-}
-
-std::vector<double> gapLines(std::vector<std::pair<double, double>> iv) {
-    std::sort(iv.begin(), iv.end());
-    std::vector<std::pair<double, double>> merged;
-    for (const auto& i : iv) {
-        if (!merged.empty() && i.first <= merged.back().second) merged.back().second = std::max(merged.back().second, i.second);
-        else merged.push_back(i);
-    }
-    std::vector<double> out;
-    for (std::size_t k = 0; k + 1 < merged.size(); ++k) out.push_back(0.5 * (merged[k].second + merged[k + 1].first));
-    return out;
-}
-
-double nearestRmsd(const std::vector<double>& ours, const std::vector<double>& truth, int& matched) {
-    double s = 0;
-    matched = 0;
-    for (double t : truth) {
-        double best = 1e9;
-        for (double o : ours) best = std::min(best, std::abs(o - t));
-        if (best < 0.5) {
-            ++matched;
-            s += best * best;
-        }
-    }
-    return matched ? std::sqrt(s / matched) : 0.0;
-}
-
 struct Row {
     std::string name, mode;
     std::size_t elements = 0, tiles = 0, regions = 0;
@@ -116,11 +84,11 @@ void splitMetrics(Row& r, const FacadeGrid& g, const std::vector<Box>& boxes, co
             for (const Box& b : boxes) hit = hit || (cx >= b.x0 - 0.3 && cx <= b.x1 + 0.3 && cy >= b.y0 - 0.3 && cy <= b.y1 + 0.3);
             r.phantoms += !hit && !boxes.empty();
         }
-    const std::vector<double> tfl = tf ? *tf : gapLines(yi), tcl = tc ? *tc : gapLines(xi);
+    const std::vector<double> tfl = tf ? *tf : linesBetweenIntervals(yi), tcl = tc ? *tc : linesBetweenIntervals(xi);
     std::vector<double> floorLines;
     for (const FacadeRegion& reg : g.regions) floorLines.insert(floorLines.end(), reg.floorLines.begin(), reg.floorLines.end());
-    r.floorRmsd = nearestRmsd(floorLines, tfl, r.floorsMatched);
-    r.colRmsd = nearestRmsd(g.columnLines, tcl, r.colsMatched);
+    r.floorRmsd = matchedLineRmsd(floorLines, tfl, r.floorsMatched);
+    r.colRmsd = matchedLineRmsd(g.columnLines, tcl, r.colsMatched);
     r.floorsTruth = static_cast<int>(tfl.size());
     r.colsTruth = static_cast<int>(tcl.size());
 }
@@ -147,7 +115,7 @@ void nuistCase(const std::string& b, SplitParams sp, const char* mode, bool grou
             xs.push_back(q.x);
             ys.push_back(q.y);
         }
-        if (xs.size() >= 10) boxes.push_back({pct(xs, 0.01), pct(ys, 0.01), pct(xs, 0.99), pct(ys, 0.99), n.substr(0, n.find('_'))});
+        if (xs.size() >= 10) boxes.push_back({quantile(xs, 0.01), quantile(ys, 0.01), quantile(xs, 0.99), quantile(ys, 0.99), n.substr(0, n.find('_'))});
     }
     Row r;
     r.name = "NUIST " + b + (groundFloor ? " --ground-floor" : "");
@@ -192,7 +160,7 @@ std::vector<Box> windowComponents(const PointCloud& gt, const WallResult& w, con
     std::vector<Box> out;
     for (int k = 0; k < comps; ++k)
         if (xs[static_cast<std::size_t>(k)].size() >= 30)
-            out.push_back({pct(xs[k], 0.01), pct(ys[k], 0.01), pct(xs[k], 0.99), pct(ys[k], 0.99), "window"});
+            out.push_back({quantile(xs[k], 0.01), quantile(ys[k], 0.01), quantile(xs[k], 0.99), quantile(ys[k], 0.99), "window"});
     return out;
 }
 
@@ -266,29 +234,11 @@ void enhanceCase(const std::string& name, const PointCloud& cloud, const Mesh& c
     const std::vector<double> tf = truthLines(truth, w, cloud.origin, false), tc = truthLines(truth, w, cloud.origin, true);
     splitMetrics(r, w.grid, boxes, &tf, &tc);
     r.placed = static_cast<int>(res.placements[0].size());
-    std::vector<char> taken(boxes.size(), 0);
-    for (const WallPlacement& wp : res.placements[0]) {
-        const auto hb = ts[static_cast<std::size_t>(wp.placement.templateIndex)].holeBounds();
-        const double x0 = wp.placement.x + hb.x0, y0 = wp.placement.y + hb.y0, x1 = wp.placement.x + hb.x1, y1 = wp.placement.y + hb.y1;
-        int best = -1;
-        double bestD = 1e9;
-        for (std::size_t i = 0; i < boxes.size(); ++i) {
-            const Box& t = boxes[i];
-            const double d = std::max({std::abs(x0 - t.x0), std::abs(y0 - t.y0), std::abs(x1 - t.x1), std::abs(y1 - t.y1)});
-            if (!taken[i] && d < bestD) {
-                bestD = d;
-                best = static_cast<int>(i);
-            }
-        }
-        const bool rightTemplate = best >= 0 && std::abs((x1 - x0) - (boxes[best].x1 - boxes[best].x0)) < 0.05 &&
-                                   std::abs((y1 - y0) - (boxes[best].y1 - boxes[best].y0)) < 0.05;
-        if (best >= 0 && bestD <= 0.1 && rightTemplate) {
-            taken[static_cast<std::size_t>(best)] = 1;
-            ++r.right;
-        } else {
-            ++r.off;
-        }
-    }
+    std::vector<TemplatePlacement> tps;
+    for (const WallPlacement& wp : res.placements[0]) tps.push_back(wp.placement);
+    std::vector<Box2> tb;
+    for (const Box& b : boxes) tb.push_back({b.x0, b.y0, b.x1, b.y1});
+    for (int m : matchPlacementsToBoxes(tps, ts, tb, 0.1)) (m >= 0 ? r.right : r.off) += 1;
     rows.push_back(r);
 }
 

@@ -27,41 +27,6 @@ struct Box {
     double x0, x1, y0, y1;
 };
 
-double pct(std::vector<double> v, double q) {
-    const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5));
-    std::nth_element(v.begin(), v.begin() + static_cast<long>(i), v.end());
-    return v[i];
-}
-
-// Intervals merged where they overlap; the lines midway between consecutive merged intervals.
-std::vector<double> gapLines(std::vector<std::pair<double, double>> iv) {
-    std::sort(iv.begin(), iv.end());
-    std::vector<std::pair<double, double>> merged;
-    for (const auto& i : iv) {
-        if (!merged.empty() && i.first <= merged.back().second) merged.back().second = std::max(merged.back().second, i.second);
-        else merged.push_back(i);
-    }
-    std::vector<double> out;
-    for (std::size_t k = 0; k + 1 < merged.size(); ++k) out.push_back(0.5 * (merged[k].second + merged[k + 1].first));
-    return out;
-}
-
-// RMSD of each detected line to its nearest truth line; `matched` counts truth lines with a detected
-// line within 0.5 m.
-double nearestRmsd(const std::vector<double>& ours, const std::vector<double>& truth, int& matched) {
-    double s = 0;
-    matched = 0;
-    for (double t : truth) {
-        double best = 1e9;
-        for (double o : ours) best = std::min(best, std::abs(o - t));
-        if (best < 0.5) {
-            ++matched;
-            s += best * best;
-        }
-    }
-    return matched ? std::sqrt(s / matched) : 0.0;
-}
-
 // What the walls reach (measured, docs/lidar_facade_split.md): labelled elements, how many alone in a
 // tile, truth lines matched and their RMSD bound, column lines allowed beyond the truth.
 struct Expected {
@@ -103,14 +68,14 @@ TEST(LidarNuist, LinesAgainstLabelledOpenings) {
                 ys.push_back(q.y);
             }
             if (xs.size() < 10) continue;
-            boxes.push_back({pct(xs, 0.01), pct(xs, 0.99), pct(ys, 0.01), pct(ys, 0.99)});
+            boxes.push_back({quantile(xs, 0.01), quantile(xs, 0.99), quantile(ys, 0.01), quantile(ys, 0.99)});
         }
         std::vector<std::pair<double, double>> xi, yi;
         for (const Box& bx : boxes) {
             xi.push_back({bx.x0, bx.x1});
             yi.push_back({bx.y0, bx.y1});
         }
-        const auto tc = gapLines(xi), tf = gapLines(yi);
+        const auto tc = linesBetweenIntervals(xi), tf = linesBetweenIntervals(yi);
         if (const char* dump = getenv("LIDAR_DUMP_DIR")) {  // for looking at the data: points, boundary, F(L_H), openings
             const std::string base = std::string(dump) + "/" + b;
             if (FILE* f = std::fopen((base + "_points.txt").c_str(), "w")) {
@@ -135,7 +100,7 @@ TEST(LidarNuist, LinesAgainstLabelledOpenings) {
         std::vector<double> floorLines;
         for (const FacadeRegion& reg : w.grid.regions) floorLines.insert(floorLines.end(), reg.floorLines.begin(), reg.floorLines.end());
         int mc = 0, mf = 0;
-        const double rc = nearestRmsd(w.grid.columnLines, tc, mc), rf = nearestRmsd(floorLines, tf, mf);
+        const double rc = matchedLineRmsd(w.grid.columnLines, tc, mc), rf = matchedLineRmsd(floorLines, tf, mf);
         std::vector<Opening2D> elements;
         for (const Box& bx : boxes) elements.push_back({bx.x0, bx.y0, bx.x1, bx.y1, false, -1});
         const int alone = elementsAloneInTiles(w.grid, elements);

@@ -60,30 +60,21 @@ std::vector<Opening2D> truthBoxes(const nlohmann::json& truth, int w, const char
 const FaceCode kRecess{SculptOp::Difference, 0.25, 0.0, SculptDirection::Into};
 
 // Placements of one wall against the truth boxes: right = every hole-box edge within 0.1 m of a not yet
-// matched truth box (so of the right size: the sample's window and shop window differ by 1.2 m in
-// width); anything else is off (a phantom, a wrong template or position).
+// matched truth box (matchPlacementsToBoxes; so of the right size: the sample's window and shop window
+// differ by 1.2 m in width); anything else is off (a phantom, a wrong template or position).
 struct Score {
     int right = 0, off = 0, replicated = 0;
 };
 Score score(const std::vector<WallPlacement>& ps, const std::vector<CodedPlanarMesh>& ts, const std::vector<Opening2D>& truth) {
+    std::vector<TemplatePlacement> tp;
+    for (const WallPlacement& wp : ps) tp.push_back(wp.placement);
+    std::vector<Box2> boxes;
+    for (const Opening2D& o : truth) boxes.push_back({o.x0, o.y0, o.x1, o.y1});
     Score s;
-    std::vector<char> taken(truth.size(), 0);
-    for (const WallPlacement& wp : ps) {
-        const auto hb = ts[static_cast<std::size_t>(wp.placement.templateIndex)].holeBounds();
-        const double x0 = wp.placement.x + hb.x0, y0 = wp.placement.y + hb.y0, x1 = wp.placement.x + hb.x1, y1 = wp.placement.y + hb.y1;
-        int best = -1;
-        for (std::size_t i = 0; i < truth.size(); ++i) {
-            const Opening2D& t = truth[i];
-            const double d = std::max({std::abs(x0 - t.x0), std::abs(y0 - t.y0), std::abs(x1 - t.x1), std::abs(y1 - t.y1)});
-            if (!taken[i] && d <= 0.1) best = static_cast<int>(i);
-        }
-        s.replicated += wp.placement.replicated;
-        if (best < 0) {
-            ++s.off;
-            continue;
-        }
-        taken[static_cast<std::size_t>(best)] = 1;
-        ++s.right;
+    const std::vector<int> m = matchPlacementsToBoxes(tp, ts, boxes, 0.1);
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+        s.replicated += ps[i].placement.replicated;
+        (m[i] >= 0 ? s.right : s.off) += 1;
     }
     return s;
 }
@@ -150,37 +141,12 @@ TEST(EnhanceEvidence, TallGroundFloorUnderTreesPlacesExactlyTheTrueWindows) {
     const WallResult& w = r.split.walls[0];
     const std::vector<Opening2D> windows = truthBoxes(truth, 0, "windows", w.wall.frame, sc.scan.cloud.origin);
     ASSERT_EQ(windows.size(), 50u);
-    std::vector<char> taken(windows.size(), 0);
-    int matched = 0, phantoms = 0, wrongTemplate = 0, replicated = 0;
-    double worst = 0;
-    for (const WallPlacement& wp : r.placements[0]) {
-        const auto hb = ts[static_cast<std::size_t>(wp.placement.templateIndex)].holeBounds();
-        const double x0 = wp.placement.x + hb.x0, y0 = wp.placement.y + hb.y0, x1 = wp.placement.x + hb.x1, y1 = wp.placement.y + hb.y1;
-        int best = -1;
-        double bestD = 1e9;
-        for (std::size_t i = 0; i < windows.size(); ++i) {
-            const Opening2D& t = windows[i];
-            const double d = std::max({std::abs(x0 - t.x0), std::abs(y0 - t.y0), std::abs(x1 - t.x1), std::abs(y1 - t.y1)});
-            if (!taken[i] && d < bestD) {
-                bestD = d;
-                best = static_cast<int>(i);
-            }
-        }
-        replicated += wp.placement.replicated;
-        if (std::getenv("LIDAR_PRINT_AE")) std::printf("    AE %.3f score %.3f %s\n", wp.placement.alignmentError, wp.placement.score, wp.templateName.c_str());
-        if (best < 0 || bestD > 0.1) {
-            ++phantoms;
-            std::printf("    off: %s at [%.2f, %.2f] x [%.2f, %.2f], %.2f m from the nearest free window%s\n", wp.templateName.c_str(), x0, x1, y0, y1,
-                        bestD, wp.placement.replicated ? " (replicated)" : "");
-            continue;
-        }
-        taken[static_cast<std::size_t>(best)] = 1;
-        ++matched;
-        worst = std::max(worst, bestD);
-        wrongTemplate += wp.templateName != "window";
-    }
-    std::printf("[ evidence ] %zu placements (%d replicated) for 50 windows: %d within 0.1 m (worst %.3f m), %d off or phantom, %d wrong template\n",
-                r.placements[0].size(), replicated, matched, worst, phantoms, wrongTemplate);
+    const Score placed = score(r.placements[0], ts, windows);
+    int wrongTemplate = 0;
+    for (const WallPlacement& wp : r.placements[0]) wrongTemplate += wp.templateName != "window";
+    const int matched = placed.right, phantoms = placed.off, replicated = placed.replicated;
+    std::printf("[ evidence ] %zu placements (%d replicated) for 50 windows: %d within 0.1 m, %d off or phantom, %d with another template\n",
+                r.placements[0].size(), replicated, matched, phantoms, wrongTemplate);
     for (const FloorRow& f : w.grid.floors)
         std::printf("    floor [%.2f, %.2f] %s, %zu column lines, %zu openings: %s\n", f.bottom, f.top, toString(f.kind), f.columnLines.size(),
                     f.openings.size(), f.replication.c_str());

@@ -4,6 +4,7 @@
 #include "model/error.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -139,6 +140,18 @@ std::vector<Opening2D> tileOpenings(const std::vector<glm::dvec2>& boundary, dou
     return out;
 }
 
+// Bounding box of points: {x0, y0, x1, y1}.
+std::array<double, 4> boundsOf(const std::vector<glm::dvec2>& points) {
+    double x0 = std::numeric_limits<double>::max(), y0 = x0, x1 = -x0, y1 = -x0;
+    for (const auto& q : points) {
+        x0 = std::min(x0, q.x);
+        y0 = std::min(y0, q.y);
+        x1 = std::max(x1, q.x);
+        y1 = std::max(y1, q.y);
+    }
+    return {x0, y0, x1, y1};
+}
+
 }  // namespace
 
 std::vector<FacadeTile> FacadeGrid::tiles() const {
@@ -152,6 +165,38 @@ std::vector<FacadeTile> FacadeGrid::tiles() const {
         for (std::size_t j = 0; j + 1 < e.size(); ++j) out.push_back({e[j], f.bottom, e[j + 1], f.top, f.region, static_cast<int>(i), static_cast<int>(j)});
     }
     return out;
+}
+
+std::vector<double> linesBetweenIntervals(std::vector<std::pair<double, double>> iv) {
+    std::sort(iv.begin(), iv.end());
+    std::vector<std::pair<double, double>> merged;
+    for (const auto& i : iv) {
+        if (!merged.empty() && i.first <= merged.back().second) merged.back().second = std::max(merged.back().second, i.second);
+        else merged.push_back(i);
+    }
+    std::vector<double> out;
+    for (std::size_t k = 0; k + 1 < merged.size(); ++k) out.push_back(0.5 * (merged[k].second + merged[k + 1].first));
+    return out;
+}
+
+double matchedLineRmsd(const std::vector<double>& ours, const std::vector<double>& truth, int& matched, double maxDistance) {
+    double s = 0;
+    matched = 0;
+    for (double t : truth) {
+        double best = std::numeric_limits<double>::max();
+        for (double o : ours) best = std::min(best, std::abs(o - t));
+        if (best < maxDistance) {
+            ++matched;
+            s += best * best;
+        }
+    }
+    return matched ? std::sqrt(s / matched) : 0.0;
+}
+
+double quantile(std::vector<double> v, double q) {
+    const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5));
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(i), v.end());
+    return v[i];
 }
 
 std::vector<int> tilesOfElements(const FacadeGrid& grid, const std::vector<Opening2D>& elements) {
@@ -192,13 +237,7 @@ const char* toString(FloorKind k) {
 double estimateSpacing(const std::vector<glm::dvec2>& points) {
     if (points.empty()) return 0.0;
     const double cell = 0.25;
-    double x0 = std::numeric_limits<double>::max(), y0 = x0, x1 = -x0, y1 = -x0;
-    for (const auto& p : points) {
-        x0 = std::min(x0, p.x);
-        y0 = std::min(y0, p.y);
-        x1 = std::max(x1, p.x);
-        y1 = std::max(y1, p.y);
-    }
+    const auto [x0, y0, x1, y1] = boundsOf(points);
     const int cols = static_cast<int>((x1 - x0) / cell) + 1, rows = static_cast<int>((y1 - y0) / cell) + 1;
     std::vector<std::uint8_t> occ(static_cast<std::size_t>(cols) * rows, 0);
     for (const auto& p : points)
@@ -1167,13 +1206,7 @@ FacadeGrid splitFacade(const std::vector<glm::dvec2>& points, double width, doub
     std::vector<glm::dvec2> thin;
     {
         const double cell = g.alpha / 2;
-        double x0 = std::numeric_limits<double>::max(), y0 = x0, x1 = -x0, y1 = -x0;
-        for (const auto& q : points) {
-            x0 = std::min(x0, q.x);
-            y0 = std::min(y0, q.y);
-            x1 = std::max(x1, q.x);
-            y1 = std::max(y1, q.y);
-        }
+        const auto [x0, y0, x1, y1] = boundsOf(points);
         const std::size_t cols = static_cast<std::size_t>((x1 - x0) / cell) + 1, rows = static_cast<std::size_t>((y1 - y0) / cell) + 1;
         if (cols * rows < 64u * 1024 * 1024) {
             std::vector<std::uint8_t> taken(cols * rows, 0);

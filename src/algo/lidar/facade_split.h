@@ -168,6 +168,15 @@ std::vector<int> tilesOfElements(const FacadeGrid& grid, const std::vector<Openi
 /// and at least `inside` of the box's area within it.
 int elementsAloneInTiles(const FacadeGrid& grid, const std::vector<Opening2D>& elements, double inside = 0.6);
 
+/// Truth lines of a set of element extents along one axis ([a, b] intervals, metres): the intervals
+/// merged where they overlap, and the line midway between each two consecutive merged ones.
+std::vector<double> linesBetweenIntervals(std::vector<std::pair<double, double>> intervals);
+/// RMSD of the truth lines to our nearest line, over the truth lines that have one within `maxDistance`
+/// (their count in `matched`); 0 when none matched.
+double matchedLineRmsd(const std::vector<double>& ours, const std::vector<double>& truth, int& matched, double maxDistance = 0.5);
+/// The q-quantile (0 … 1, nearest rank) of v; v must not be empty.
+double quantile(std::vector<double> v, double q);
+
 /// Splits one wall. `points` are the wall's 2-D points, `width` × `height` the face rectangle.
 /// Throws InvalidArgumentError for bad parameters or fewer than 10 points.
 FacadeGrid splitFacade(const std::vector<glm::dvec2>& points, double width, double height, const SplitParams& params);

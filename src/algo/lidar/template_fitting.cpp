@@ -400,6 +400,33 @@ std::vector<TemplatePlacement> fitTemplates(const FacadeGrid& grid, const std::v
     return out;
 }
 
+std::vector<int> matchPlacementsToBoxes(const std::vector<TemplatePlacement>& placements, const std::vector<CodedPlanarMesh>& templates,
+                                        const std::vector<Box2>& boxes, double tolerance) {
+    std::vector<int> out;
+    std::vector<char> taken(boxes.size(), 0);
+    for (std::size_t k = 0; k < placements.size(); ++k) {
+        const TemplatePlacement& tp = placements[k];
+        if (tp.templateIndex < 0 || static_cast<std::size_t>(tp.templateIndex) >= templates.size())
+            throw InvalidArgumentError("matchPlacementsToBoxes: placement " + std::to_string(k) + " refers to a missing template");
+        const auto hb = templates[static_cast<std::size_t>(tp.templateIndex)].holeBounds();
+        const double x0 = tp.x + hb.x0, y0 = tp.y + hb.y0, x1 = tp.x + hb.x1, y1 = tp.y + hb.y1;
+        int best = -1;
+        double bestD = std::numeric_limits<double>::max();
+        for (std::size_t i = 0; i < boxes.size(); ++i) {
+            const Box2& b = boxes[i];
+            const double d = std::max({std::abs(x0 - b.x0), std::abs(y0 - b.y0), std::abs(x1 - b.x1), std::abs(y1 - b.y1)});
+            if (!taken[i] && d < bestD) {
+                bestD = d;
+                best = static_cast<int>(i);
+            }
+        }
+        if (best >= 0 && bestD <= tolerance) taken[static_cast<std::size_t>(best)] = 1;
+        else best = -1;
+        out.push_back(best);
+    }
+    return out;
+}
+
 double distanceToHoleOutline(const CodedPlanarMesh& mesh, glm::dvec2 at, glm::dvec2 p) {
     double d = std::numeric_limits<double>::infinity();
     for (const Segment& e : holeEdges(mesh)) d = std::min(d, pointSegmentDistance(p - at, e.a, e.b));

@@ -139,6 +139,14 @@ ClusterFit fitCluster(const std::vector<CodedPlanarMesh>& templates, const std::
 /// The boundary cluster C of an opening: boundary points inside the box grown by `margin`.
 std::vector<glm::dvec2> clusterPoints(const FacadeGrid& grid, const Opening2D& opening, double margin);
 
+/// Placements against known element boxes (wall metres; tests and benchmarks): placement i is matched
+/// to the box with the smallest largest edge distance among those not yet matched, when every edge of
+/// its template's hole box lies within `tolerance` of that box's (which also fixes the template's size).
+/// Returns per placement the box index, −1 when none. Throws InvalidArgumentError for a placement
+/// naming a missing template.
+std::vector<int> matchPlacementsToBoxes(const std::vector<TemplatePlacement>& placements, const std::vector<CodedPlanarMesh>& templates,
+                                        const std::vector<Box2>& boxes, double tolerance);
+
 /// Distance from p to the outline of the hole faces of `mesh` translated by `at` (metres): the
 /// ‖C_i − s‖ of Eq. 9.
 double distanceToHoleOutline(const CodedPlanarMesh& mesh, glm::dvec2 at, glm::dvec2 p);
