@@ -6,6 +6,7 @@
 #include "algo/synth/ground_truth.h"
 #include "algo/synth/occlusion.h"
 #include "algo/synth/synthetic_scanner.h"
+#include "cli/city/synth_street.h"
 #include "cli/cli_command.h"
 #include "io/mesh_io.h"
 #include "io/point_cloud_io.h"
@@ -39,10 +40,17 @@ struct SynthArgs {
     double profileYaw = 0.0;
     bool crossed = false;
     bool json = false;
+    int street = 0;  // > 0: a street of this many buildings (cli/city/synth_street.h)
+    double tileSize = 50.0;
+    std::string tileFormat = "laz";
 };
 
 int runSynth(const SynthArgs& a) {
     using namespace fenestra::synth;
+    if (a.street > 0) {
+        if (!a.spec.empty()) throw InvalidArgumentError("synth: --street makes its own buildings; give it without --spec");
+        return runSynthStreet({a.outDir, a.street, a.points, a.sigma, a.seed, a.tileSize, a.tileFormat});
+    }
     const auto start = std::chrono::steady_clock::now();
     if (!a.spec.empty() && !a.building.empty()) throw InvalidArgumentError("synth: give --spec or --building, not both");
     BuildingSpec spec = !a.spec.empty() ? loadBuildingSpec(a.spec) : namedBuilding(a.building.empty() ? "default" : a.building);
@@ -129,6 +137,13 @@ RunFunction setup(CLI::App& sub) {
     sub.add_flag("--crossed-profiles", a->crossed,
                  "Mobile: a second profiler at -profile-yaw, so both side walls are scanned");
     sub.add_flag("--json", a->json, "Print a JSON summary as the last line");
+    sub.add_option("--street", a->street,
+                   "A street of N buildings instead of one: CityJSON + CityGML LoD2 model, scan tiles, truth and templates "
+                   "(--points per building)")
+        ->check(CLI::Range(1, 500));
+    sub.add_option("--tile-size", a->tileSize, "--street: scan tiles of this many metres along the street (default 50)")
+        ->check(CLI::PositiveNumber);
+    sub.add_option("--tile-format", a->tileFormat, "--street: laz (default) | las | ply")->check(CLI::IsMember({"laz", "las", "ply"}));
     return [a] { return runSynth(*a); };
 }
 

@@ -24,6 +24,7 @@
 
 #include <fcntl.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -277,8 +278,11 @@ int runJob(const std::string& jobDir, int index) {
             nlohmann::json r = {{"id", b.id}, {"points", b.pointCount}};
             const PointCloud cloud = readPointCloud(jobPath(jobDir, b.points));
             const Mesh coarse = mergeCoplanarFaces(readMesh(jobPath(jobDir, b.coarse)));
+            r["read_seconds"] = secondsSince(tb);
             try {
+                const auto te = Clock::now();
                 const lidar::EnhanceResult e = lidar::runEnhance(cloud, coarse, templates, p);
+                r["enhance_seconds"] = secondsSince(te);
                 std::size_t placed = 0;
                 for (const auto& w : e.placements) placed += w.size();
                 r["walls"] = e.split.walls.size();
@@ -362,7 +366,8 @@ StatusCounts runLocal(const std::string& jobDir, const RunOptions& o) {
     const bool tty = ::isatty(2);
     const int parallel = std::max(1, o.parallel);
     const auto t0 = Clock::now();
-    std::map<pid_t, const JobSpec*> running;
+    std::map<pid_t, std::pair<const JobSpec*, Clock::time_point>> running;
+    nlohmann::json processes = nlohmann::json::array();
     std::size_t next = 0;
     int finished = 0, failed = 0;
     auto report = [&](bool final) {
@@ -384,14 +389,20 @@ StatusCounts runLocal(const std::string& jobDir, const RunOptions& o) {
     while (next < todo.size() || !running.empty()) {
         while (next < todo.size() && static_cast<int>(running.size()) < parallel) {
             const JobSpec* job = todo[next++];
-            running[spawnJob(exe, jobDir, *job)] = job;
+            running[spawnJob(exe, jobDir, *job)] = {job, Clock::now()};
         }
         int status = 0;
-        const pid_t pid = ::waitpid(-1, &status, 0);
+        struct rusage usage {};
+        const pid_t pid = ::wait4(-1, &status, 0, &usage);
         if (pid < 0) break;
         const auto it = running.find(pid);
         if (it == running.end()) continue;
-        const JobSpec* job = it->second;
+        const JobSpec* job = it->second.first;
+        processes.push_back({{"index", job->index},
+                             {"wall_seconds", secondsSince(it->second.second)},
+                             {"cpu_seconds", usage.ru_utime.tv_sec + usage.ru_stime.tv_sec + 1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec)},
+                             {"max_rss_mb", usage.ru_maxrss / 1024.0},
+                             {"exit", WIFEXITED(status) ? WEXITSTATUS(status) : -1}});
         running.erase(it);
         // The job records its own failure; a job killed by a signal could not, so record it here.
         if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
@@ -409,6 +420,8 @@ StatusCounts runLocal(const std::string& jobDir, const RunOptions& o) {
         report(false);
     }
     report(true);
+    // What each process cost (wall, CPU, peak memory): the runner's own record, for benchmarks.
+    writeJobJson(jobDir, "run-report.json", {{"parallel", parallel}, {"seconds", secondsSince(t0)}, {"processes", processes}});
     return countStatus(jobDir, m);
 }
 

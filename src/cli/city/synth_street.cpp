@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -67,7 +68,12 @@ int runSynthStreet(const StreetArgs& a) {
     writeCityModel(model, cityGml);
 
     // Tiles along the street (x), in world coordinates around one shared origin.
-    const glm::dvec3 origin = glm::floor(street.front().spec.origin);
+    // Tile 0 starts at the westmost point (the scanner's path starts before the first building).
+    glm::dvec3 origin = glm::floor(street.front().spec.origin);
+    double xMin = origin.x;
+    for (const auto& scan : out.scans)
+        for (std::size_t i = 0; i < scan.scan.cloud.size(); ++i) xMin = std::min(xMin, scan.scan.cloud.world(i).x);
+    origin.x = std::floor(xMin);
     std::map<long, PointCloud> tiles;
     std::size_t total = 0;
     for (const auto& scan : out.scans) {
