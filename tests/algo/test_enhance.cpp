@@ -144,6 +144,17 @@ TEST(EnhancePipeline, SyntheticWallGetsTheTrueTemplateAndAClosedMesh) {
     for (const char* k : {"map", "split", "fit", "sculpt", "total"}) EXPECT_TRUE(j["stages"].contains(k)) << k;
     EXPECT_EQ(j["walls"][0]["placements"].size(), r.placements[0].size());
     EXPECT_TRUE(j["mesh"]["ok"].get<bool>());
+    // Every placement is one Window back of its template's area (the windows start 0.7 m above the
+    // floor: none is taken for a door), the coarse box's walls, roof and ground keep their labels.
+    EXPECT_EQ(j["semantics"]["windows"].get<int>(), n);
+    EXPECT_EQ(j["semantics"]["doors"].get<int>(), 0);
+    double windowArea = 0;
+    for (const WallPlacement& w : r.placements[0]) {
+        const auto& t = ts[static_cast<std::size_t>(w.placement.templateIndex)];
+        windowArea += t.bounds().width() * t.bounds().height();
+    }
+    EXPECT_NEAR(j["semantics"]["area"]["Window"].get<double>(), windowArea, 1e-6);
+    EXPECT_NEAR(j["semantics"]["area"]["RoofSurface"].get<double>(), 24.0 * 12.0, 1.0);  // the rectified footprint
     EXPECT_THROW(runEnhance(sc.scan.cloud, sc.coarse, {}, p), InvalidArgumentError);
 }
 

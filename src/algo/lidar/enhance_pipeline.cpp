@@ -283,6 +283,7 @@ nlohmann::json enhanceToJson(const EnhanceResult& r, const PointCloud& cloud, co
     }
     const sculpt::SculptStats& st = r.sculpted.stats;
     const sculpt::MeshCheck& mc = r.check;
+    const sculpt::SemanticSummary sem = sculpt::summarizeSemantics(r.sculpted);
     return {{"stages", stages},
             {"points", cloud.size()},
             {"mesh_from_scan", r.split.meshFromScan},
@@ -299,9 +300,13 @@ nlohmann::json enhanceToJson(const EnhanceResult& r, const PointCloud& cloud, co
               {"oriented", mc.oriented()},
               {"degenerate_faces", mc.degenerateFaces},
               {"self_intersections", mc.selfIntersections},
+              {"non_planar_faces", mc.nonPlanarFaces},
+              {"max_plane_distance", mc.maxPlaneDistance},
+              {"duplicate_vertices", mc.duplicateVertices},
               {"volume", mc.volume},
               {"ok", mc.ok()},
-              {"summary", mc.summary()}}}};
+              {"summary", mc.summary()}}},
+            {"semantics", {{"windows", sem.windows}, {"doors", sem.doors}, {"area", sem.area}}}};
 }
 
 }  // namespace fenestra::lidar

@@ -120,7 +120,9 @@ EnhanceResult runEnhance(const PointCloud& cloud, const std::optional<Mesh>& mes
 /// width, height}, "floors", "columns", "placements": [{"floor", "column", "template", "offset": [x, y]
 /// (wall metres of the template origin), "score", "alignment_error", "edge_fit", "replicated"}]}],
 /// "elements": n, "sculpt": {path, fallback_reason, boxes, ms}, "mesh": {vertices, faces, closed,
-/// manifold, oriented, self_intersections, volume, ok, summary}}.
+/// manifold, oriented, self_intersections, non_planar_faces, max_plane_distance, duplicate_vertices,
+/// volume, ok (sculpt::MeshCheck::ok, val3dity's ISO 19107 checks), summary}, "semantics": {windows,
+/// doors (elements with a Window / Door back), area: {label: m²}}}.
 nlohmann::json enhanceToJson(const EnhanceResult& result, const PointCloud& cloud, const std::vector<CodedPlanarMesh>& templates);
 
 }  // namespace fenestra::lidar

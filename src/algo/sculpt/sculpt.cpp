@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numeric>
+#include <set>
 #include <unordered_map>
 
 namespace fenestra::sculpt {
@@ -617,6 +618,19 @@ MeshCheck checkMesh(const Mesh& mesh, const MeshCheckOptions& options) {
     if (selfIntersections) c.selfIntersections = detail::countSelfIntersections(soupOf(mesh));
     c.volume = meshVolume(mesh);
     return c;
+}
+
+SemanticSummary summarizeSemantics(const SculptResult& r) {
+    SemanticSummary s;
+    std::set<int> windows, doors;
+    for (std::size_t f = 0; f < r.mesh.faces.size(); ++f) {
+        const std::string& label = f < r.mesh.faceLabels.size() ? r.mesh.faceLabels[f] : std::string();
+        if (r.mesh.faces[f].size() >= 3) s.area[label] += glm::length(newell(r.mesh.vertices, r.mesh.faces[f]));  // newell() is half the cross sum: the area
+        if (f < r.origins.size() && r.origins[f].kind == FaceOrigin::Kind::OpeningBack) (label == kDoor ? doors : windows).insert(r.origins[f].element);
+    }
+    s.windows = windows.size();
+    s.doors = doors.size();
+    return s;
 }
 
 SculptResult sculpt(const Mesh& coarse, const std::vector<PlacedElement>& elements, const SculptOptions& options) {

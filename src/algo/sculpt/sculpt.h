@@ -35,6 +35,7 @@
 #include "model/mesh.h"
 
 #include <cstddef>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -104,6 +105,14 @@ struct SculptResult {
     std::vector<FaceOrigin> origins;  // one per mesh face
     SculptStats stats;
 };
+
+/// What a labelled result holds: elements with a Window / Door back (each counted once however many
+/// faces its back has), and per label the total face area in m².
+struct SemanticSummary {
+    std::size_t windows = 0, doors = 0;
+    std::map<std::string, double> area;
+};
+SemanticSummary summarizeSemantics(const SculptResult& result);
 
 /// Sculpts `coarse` with `boxes` (in Algorithm 1 order, as buildSculptBoxes returns them). No boxes:
 /// the coarse mesh (triangulated and merged like any result). Throws as described above.
