@@ -410,5 +410,33 @@ TEST(Copc, NotCopcAndDamagedFilesAreRefusedClearly) {
     expectParse([&] { CopcReader c(cut); }, "");
 }
 
+TEST(Copc, RandomDamageGivesAnErrorOrPointsNeverACrash) {
+    SKIP_WITHOUT_LAZ_DATA();
+    // Bytes flipped anywhere after the header (VLRs, chunks, chunk table, hierarchy) or the file
+    // cut: opening and a full query either work or throw a fenestra::Error; never a crash or hang.
+    const std::string src = kLaz + "laspy/simple_with_page.copc.laz";
+    std::ifstream f(src, std::ios::binary);
+    const std::vector<char> original((std::istreambuf_iterator<char>(f)), {});
+    test::TempDir dir;
+    std::mt19937 rng(21);
+    int errors = 0, fine = 0;
+    for (int trial = 0; trial < 150; ++trial) {
+        std::vector<char> d = original;
+        for (int k = 0; k < 1 + trial % 8; ++k) d[375 + rng() % (d.size() - 375)] ^= char(1 + rng() % 255);
+        if (trial % 5 == 0) d.resize(375 + rng() % (d.size() - 375));
+        const std::string p = dir.file("fuzz.copc.laz");
+        std::ofstream(p, std::ios::binary | std::ios::trunc).write(d.data(), std::streamsize(d.size()));
+        try {
+            CopcReader r(p);
+            (void)r.query(r.rootCube(), -1);
+            ++fine;
+        } catch (const Error&) {
+            ++errors;
+        }
+    }
+    EXPECT_EQ(errors + fine, 150);
+    EXPECT_GE(errors, 30);  // every cut file at least
+}
+
 }  // namespace
 }  // namespace fenestra::laz
