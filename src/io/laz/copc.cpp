@@ -277,12 +277,9 @@ void CopcReader::forEachNode(const CopcBox& box, int maxDepth, const NodeVisitor
     layers |= kLayerZ;
     std::vector<uint8_t> selected;
     for (const CopcNode& n : nodesIn(box, maxDepth)) {
-        std::vector<uint8_t> records = decodeNode(n, layers);
-        if (box.contains(looseCube(n.key))) {  // every point inside: no per-point test
-            m_stats.pointsSelected += n.pointCount;
-            if (!visit(n, records)) return;
-            continue;
-        }
+        // Every point is tested, also in nodes whose cube lies inside the box: a writer's points
+        // may stray from their cube, and the box, not the octree, defines the answer.
+        const std::vector<uint8_t> records = decodeNode(n, layers);
         selected.clear();
         for (std::size_t i = 0; i < n.pointCount; ++i) {
             const uint8_t* r = records.data() + i * rl;
