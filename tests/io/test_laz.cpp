@@ -300,7 +300,7 @@ TEST(LazWriter, Formats0To3RoundTripThroughOurReader) {
             const int extra = pdrf == 3 ? 5 : 0;
             const std::size_t n = 23456;
             const std::vector<uint8_t> recs = makeRecords(pdrf, extra, n, uint32_t(pdrf + 10));
-            const std::string path = dir.file("f" + std::to_string(pdrf) + (variable ? "v" : "") + ".laz");
+            const std::string path = dir.file(std::to_string(pdrf) + (variable ? "v.laz" : ".laz"));
             LazWriteOptions opt;
             opt.chunkSize = 5000;
             opt.variableChunks = variable;
@@ -332,7 +332,7 @@ TEST(LazWriter, Formats0To3DecodeIdenticallyInLazPerf) {
         const int extra = pdrf == 1 ? 3 : 0;
         const std::size_t n = 12345;
         const std::vector<uint8_t> recs = makeRecords(pdrf, extra, n, uint32_t(pdrf + 40));
-        const std::string path = dir.file("o" + std::to_string(pdrf) + ".laz");
+        const std::string path = dir.file(std::to_string(pdrf) + "o.laz");
         LazWriteOptions opt;
         opt.chunkSize = 4000;
         writeLaz(path, headerFor(pdrf, extra), recs.data(), n, {}, opt);
