@@ -426,6 +426,12 @@ std::unique_ptr<Document> documentFromJson(const json& j, const std::string& bas
 }
 
 void saveProject(const Document& doc, const std::string& path) {
+    // documentToJson names a layer by its file; a layer generated in memory has none and would be
+    // dropped without a word (found by tests/io/test_undo_structural.cpp, issue 15).
+    for (const ScanLayer& l : doc.scans().all())
+        if (l.sourcePath.empty())
+            throw InvalidStateError(path + ": scan layer '" + l.name +
+                                    "' was generated in memory and has no file to name; write it to a file first, or it would be lost");
     const std::string base = fs::absolute(fs::path(path)).parent_path().string();
     writeFileAtomically(path, documentToJson(doc, base).dump(1) + "\n");
 }

@@ -21,7 +21,8 @@ namespace fenestra {
 /// refuses a version 2 file instead of silently dropping its templates on the next save.
 constexpr int kProjectFormatVersion = 2;
 
-/// Throws IoError if the file cannot be written.
+/// Throws IoError if the file cannot be written, InvalidStateError (nothing written) if a scan layer
+/// has no source file (generated in memory: the file could not name it).
 void saveProject(const Document& doc, const std::string& path);
 
 /// Throws IoError (unreadable), ParseError (malformed: names the JSON location and the problem),

@@ -10,8 +10,12 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <glm/glm.hpp>
+
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 using namespace fenestra;
 using namespace fenestra::test;
@@ -20,6 +24,41 @@ namespace fs = std::filesystem;
 namespace {
 
 const std::string kSample = std::string(FENESTRA_SOURCE_DIR) + "/assets/facade_sample.png";
+
+// An 8-bit grey, non-interlaced PNG decoded with zlib alone; prints the set of values of the upper
+// and the lower half of the rows.
+const char* const kPngRowClasses = R"(import sys, struct, zlib
+d = open(sys.argv[1], 'rb').read()
+w, h, depth, kind = struct.unpack('>IIBB', d[16:26])
+assert depth == 8 and kind == 0, (depth, kind)
+pos, idat = 8, b''
+while pos < len(d):
+    n, = struct.unpack('>I', d[pos:pos + 4]); t = d[pos + 4:pos + 8]
+    if t == b'IDAT': idat += d[pos + 8:pos + 8 + n]
+    pos += 12 + n
+raw, rows, prev = zlib.decompress(idat), [], bytearray(w)
+for y in range(h):
+    f, line = raw[y * (w + 1)], bytearray(raw[y * (w + 1) + 1:(y + 1) * (w + 1)])
+    for x in range(w):
+        a = line[x - 1] if x else 0; b = prev[x]; c = prev[x - 1] if x else 0
+        p = a + b - c; pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+        line[x] = (line[x] + [0, a, b, (a + b) // 2, a if pa <= pb and pa <= pc else (b if pb <= pc else c)][f]) & 255
+    rows.append(line); prev = line
+top = sorted(set(v for r in rows[:h // 2] for v in r)); bottom = sorted(set(v for r in rows[h // 2:] for v in r))
+print('%dx%d rows 0-%d:{%s} rows %d-%d:{%s}' % (w, h, h // 2 - 1, ','.join(map(str, top)), h // 2, h - 1, ','.join(map(str, bottom))))
+)";
+
+CliResult runShell(const std::string& command) {
+    CliResult r;
+    FILE* p = ::popen((command + " 2>&1").c_str(), "r");
+    if (!p) return r;
+    std::array<char, 4096> buf{};
+    std::size_t n = 0;
+    while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
+    const int status = ::pclose(p);
+    r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return r;
+}
 
 }  // namespace
 
@@ -38,9 +77,39 @@ TEST(CliRun, ScriptBuildsAndSavesAProjectThatExports) {
 
     const CliResult e = runCli("export " + d.file("p.fenestra") + " --obj " + d.file("m.obj") + " --labels " + d.file("l.png"));
     ASSERT_EQ(e.exitCode, 0) << e.output;
-    EXPECT_TRUE(fs::exists(d.file("m.obj")));
-    EXPECT_TRUE(fs::exists(d.file("m.mtl")));
-    EXPECT_TRUE(fs::exists(d.file("l.png")));
+    EXPECT_NE(e.output.find("(2 leaves, 6 faces)"), std::string::npos) << e.output;
+    // The 1024 x 768 photo at 0.01 m/pixel: the upper half a quad at z = 0, the lower half recessed
+    // by 20 pixels = 0.2 m, with its four reveal walls from z = 0 to -0.2.
+    std::ifstream obj(d.file("m.obj"));
+    int vertices = 0, faces = 0, recessed = 0;
+    glm::dvec3 lo(1e9), hi(-1e9);
+    for (std::string line; std::getline(obj, line);) {
+        if (line.rfind("v ", 0) == 0) {
+            glm::dvec3 v;
+            std::istringstream(line.substr(2)) >> v.x >> v.y >> v.z;
+            lo = glm::min(lo, v);
+            hi = glm::max(hi, v);
+            ++vertices;
+            recessed += std::abs(v.z + 0.2) < 1e-9;
+        }
+        faces += line.rfind("f ", 0) == 0;
+    }
+    EXPECT_EQ(vertices, 24);
+    EXPECT_EQ(faces, 6);
+    EXPECT_EQ(recessed, 4 + 4 * 2) << "the recessed quad and the back edge of each reveal";
+    EXPECT_NEAR(lo.x, 0.0, 1e-9);
+    EXPECT_NEAR(hi.x, 10.24, 1e-9);
+    EXPECT_NEAR(lo.y, 0.0, 1e-9);
+    EXPECT_NEAR(hi.y, 7.68, 1e-9);
+    EXPECT_NEAR(lo.z, -0.2, 1e-9);
+    EXPECT_NEAR(hi.z, 0.0, 1e-9);
+    EXPECT_NE(readFile(d.file("m.mtl")).find("map_Kd facade.png"), std::string::npos);
+    // The label map, decoded by python's zlib (not Fenestra's image code): 1024 x 768, class 0
+    // (unset) in the upper 384 rows, 1 (wall) below.
+    writeFileAtomically(d.file("rows.py"), kPngRowClasses);
+    const CliResult png = runShell("python3 '" + d.file("rows.py") + "' '" + d.file("l.png") + "'");
+    ASSERT_EQ(png.exitCode, 0) << png.output;
+    EXPECT_EQ(png.lastLine(), "1024x768 rows 0-383:{0} rows 384-767:{1}");
 }
 
 TEST(CliRun, AFailingLineNamesTheScriptAndLineAndSavesNothing) {

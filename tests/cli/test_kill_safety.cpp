@@ -1,0 +1,161 @@
+// Crash safety (issue 15): `fenestra-cli run`, `convert` and `export` are killed with SIGKILL at many
+// moments — most of them inside the atomic write of their output (inotify reports the writer's
+// temporary file the instant it is created, the kill follows 0 … 1.5× the measured write time
+// later), the others anywhere in the run. After every kill the project on disk must load and equal
+// the state before or after the run (tests/common/document_compare.h, not the serialiser), and every
+// output must be absent or byte-identical to the output of an uninterrupted run.
+
+#include "cli_runner.h"
+#include "common/document_compare.h"
+#include "common/kill_harness.h"
+#include "common/temp_dir.h"
+
+#include "model/atomic_file.h"
+#include "model/editing.h"
+#include "model/project_file.h"
+#include "model/session.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <iostream>
+#include <random>
+
+using namespace fenestra;
+using namespace fenestra::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+/// A project of 101 × 100 + 1 shapes (several MB of JSON, so its save takes milliseconds).
+void writeBigProject(const std::string& path, const std::string& imagePath) {
+    Session s;
+    Facade f;
+    f.name = "big";
+    f.imagePath = imagePath;
+    f.imageWidth = 480;
+    f.imageHeight = 360;
+    const NodeId root = addFacade(s.undoStack(), f);
+    std::vector<double> rel;
+    for (int i = 1; i < 100; ++i) rel.push_back(i / 100.0);
+    splitRelative(s.undoStack(), {root}, SplitDirection::Horizontal, rel, "rows");
+    splitRelative(s.undoStack(), s.document().tree().shape(root).children, SplitDirection::Vertical, rel, "columns");
+    AttributeEdit e;
+    e.semantic = SemanticClass::Window;
+    e.extraSet = {{"note", "kill test"}};
+    setAttributes(s.undoStack(), s.document().tree().leaves(root), e);
+    saveProject(s.document(), path);
+}
+
+struct Tally {
+    int kills = 0, insideWrite = 0, old = 0, fresh = 0, absent = 0;
+    std::string str() const {
+        return std::to_string(kills) + " kills, " + std::to_string(insideWrite) + " inside the write (temporary file left), outcome: " +
+               std::to_string(old) + " previous, " + std::to_string(fresh) + " new, " + std::to_string(absent) + " absent";
+    }
+};
+
+/// Microseconds the writer's temporary file lives (creation to rename) in an uninterrupted run.
+long measureWriteUs(const std::vector<std::string>& argv, const fs::path& target, const std::string& log) {
+    const long us = microsecondsFromWriteToExit(argv, target, log);
+    EXPECT_GT(us, 0) << "no atomic write of " << target << " seen";
+    return std::max(1000L, us);
+}
+
+}  // namespace
+
+TEST(KillSafety, RunKilledAnywhereLeavesTheProjectBeforeOrAfter) {
+    TempDir dir;
+    const std::string original = dir.file("original.fenestra"), project = dir.file("p.fenestra"), script = dir.file("edit.txt");
+    writeBigProject(original, dir.file("facade.png"));
+    writeFileAtomically(script, "set 0 class=wall depth=-3\nsplit 0/0/0 dir=v at=2\n");
+    const std::unique_ptr<Document> before = loadProject(original);
+    // The state after: an uninterrupted run on a copy.
+    fs::copy_file(original, project);
+    const auto done = runCli("run " + project + " " + script);
+    ASSERT_EQ(done.exitCode, 0) << done.output;
+    const std::unique_ptr<Document> after = loadProject(project);
+    ASSERT_NE(firstDifference(*before, *after), "");
+    const std::vector<std::string> argv = {FENESTRA_CLI, "run", project, script};
+
+    fs::copy_file(original, project, fs::copy_options::overwrite_existing);
+    const long writeUs = measureWriteUs(argv, project, dir.file("log.txt"));
+    std::cout << "run: the save's temporary file lives ~" << writeUs << " us\n";
+
+    std::mt19937 rng(15);
+    Tally t;
+    for (int i = 0; i < 40; ++i) {
+        fs::copy_file(original, project, fs::copy_options::overwrite_existing);
+        const bool inWrite = i < 30;  // 30 kills aimed at the save, 10 anywhere in the run
+        const long delay = static_cast<long>(rng() % static_cast<unsigned>(inWrite ? writeUs * 3 / 2 : 400'000));
+        const KillResult r = runAndKill(argv, project, inWrite ? delay : -1, delay, dir.file("log.txt"));
+        if (r.exitedFirst) continue;
+        ++t.kills;
+        if (!atomicTempFiles(project).empty()) ++t.insideWrite;
+        std::unique_ptr<Document> onDisk;
+        ASSERT_NO_THROW(onDisk = loadProject(project)) << "kill " << i << " after " << delay << " us left an unreadable project";
+        const std::string toBefore = firstDifference(*onDisk, *before), toAfter = firstDifference(*onDisk, *after);
+        ASSERT_TRUE(toBefore.empty() || toAfter.empty()) << "kill " << i << ": neither before (" << toBefore << ") nor after (" << toAfter << ")";
+        (toBefore.empty() ? t.old : t.fresh)++;
+        for (const std::string& tmp : atomicTempFiles(project)) fs::remove(tmp);
+    }
+    std::cout << "run: " << t.str() << "\n";
+    EXPECT_GE(t.kills, 25);
+    EXPECT_GE(t.insideWrite, 10) << "too few kills landed inside the save to say anything about it";
+}
+
+TEST(KillSafety, ConvertAndExportOutputsAreCompleteOrAbsent) {
+    TempDir dir;
+    // A 150 000-point text cloud (convert reads it, then writes a PLY of ~1.8 MB).
+    std::string xyz;
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(0.0, 20.0);
+    for (int i = 0; i < 150000; ++i) xyz += std::to_string(u(rng)) + " " + std::to_string(u(rng)) + " " + std::to_string(u(rng) * 0.1) + "\n";
+    writeFileAtomically(dir.file("cloud.xyz"), xyz);
+    const auto sample = runCli("make-sample " + dir.file("facade.png"));
+    ASSERT_EQ(sample.exitCode, 0) << sample.output;
+    writeBigProject(dir.file("p.fenestra"), dir.file("facade.png"));
+
+    struct Writer {
+        std::string name;
+        std::vector<std::string> argv;
+        std::vector<std::string> outputs;  // the first is the one whose write the kill aims at
+    };
+    const std::vector<Writer> writers = {
+        {"convert", {FENESTRA_CLI, "convert", dir.file("cloud.xyz"), dir.file("out/cloud.ply")}, {dir.file("out/cloud.ply")}},
+        {"export --obj", {FENESTRA_CLI, "export", dir.file("p.fenestra"), "--obj", dir.file("out/model.obj")}, {dir.file("out/model.obj"), dir.file("out/model.mtl")}},
+        {"export --labels", {FENESTRA_CLI, "export", dir.file("p.fenestra"), "--labels", dir.file("out/labels.png")}, {dir.file("out/labels.png")}},
+    };
+    for (const Writer& w : writers) {
+        fs::remove_all(dir.file("out"));
+        fs::create_directories(dir.file("out"));
+        // Reference outputs of an uninterrupted run (the kill harness only waits for it).
+        const long writeUs = measureWriteUs(w.argv, w.outputs[0], dir.file("log.txt"));
+        std::vector<std::string> reference;
+        for (const std::string& o : w.outputs) {
+            ASSERT_TRUE(fs::exists(o)) << w.name << " wrote no " << o;
+            reference.push_back(readFile(o));
+        }
+        Tally t;
+        for (int i = 0; i < 16; ++i) {
+            fs::remove_all(dir.file("out"));
+            fs::create_directories(dir.file("out"));
+            const long delay = static_cast<long>(rng() % static_cast<unsigned>(writeUs * 3 / 2));
+            const KillResult r = runAndKill(w.argv, w.outputs[0], delay, 0, dir.file("log.txt"));
+            if (r.exitedFirst) continue;
+            ++t.kills;
+            if (!atomicTempFiles(w.outputs[0]).empty()) ++t.insideWrite;
+            for (std::size_t k = 0; k < w.outputs.size(); ++k) {
+                if (!fs::exists(w.outputs[k])) {
+                    ++t.absent;
+                    continue;
+                }
+                ASSERT_EQ(readFile(w.outputs[k]), reference[k]) << w.name << ": kill " << i << " after " << delay << " us left a partial " << w.outputs[k];
+                ++t.fresh;
+            }
+        }
+        std::cout << w.name << ": write ~" << writeUs << " us; " << t.str() << "\n";
+        EXPECT_GE(t.kills, 8) << w.name;
+        EXPECT_GE(t.insideWrite, 4) << w.name << ": too few kills inside the write";
+    }
+}

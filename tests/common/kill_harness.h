@@ -1,0 +1,155 @@
+#pragma once
+// Crash safety by killing real processes (issue 15): start a program, SIGKILL it at a chosen
+// moment — a delay after launch, or a delay after the atomic writer (model/atomic_file.h) created
+// its temporary file for a given target, which inotify reports the instant it happens — and let
+// the caller check what is on disk. POSIX/Linux only, like the rest of the test suite.
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/inotify.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace fenestra::test {
+
+/// Starts `argv[0]` with `argv`, stdout/stderr to `logPath`. Returns the pid (-1 on failure).
+inline pid_t spawnProcess(const std::vector<std::string>& argv, const std::string& logPath) {
+    const pid_t pid = ::fork();
+    if (pid != 0) return pid;
+    const int fd = ::open(logPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+        ::dup2(fd, 1);
+        ::dup2(fd, 2);
+    }
+    std::vector<char*> args;
+    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    ::execv(args[0], args.data());
+    ::_exit(127);
+}
+
+/// Leftover temporary files of the atomic writer for `target` (".~NAME.….tmp" beside it).
+inline std::vector<std::string> atomicTempFiles(const std::filesystem::path& target) {
+    std::vector<std::string> found;
+    const std::string prefix = ".~" + target.filename().string() + ".";
+    for (const auto& e : std::filesystem::directory_iterator(target.parent_path()))
+        if (e.path().filename().string().rfind(prefix, 0) == 0) found.push_back(e.path().string());
+    return found;
+}
+
+struct KillResult {
+    bool exitedFirst = false;   // the process ended on its own before the kill
+    bool sawWrite = false;      // the writer's temporary file for the target appeared
+    double writeSeenSeconds = -1;  // when, after launch
+};
+
+/// Runs `argv` to its end; returns the life in microseconds of the atomic writer's temporary file
+/// for `target`, from its creation to its rename over the target (-1 if none was seen).
+inline long microsecondsFromWriteToExit(const std::vector<std::string>& argv, const std::filesystem::path& target,
+                                        const std::string& logPath);
+
+/// Runs `argv`; if `afterWriteStartUs` >= 0, kills `afterWriteStartUs` microseconds after the
+/// atomic writer created its temporary file for `target` (or at `timeoutSeconds` if it never
+/// does); else kills `afterLaunchUs` after launch. Waits for the process to end.
+inline KillResult runAndKill(const std::vector<std::string>& argv, const std::filesystem::path& target, long afterWriteStartUs,
+                             long afterLaunchUs, const std::string& logPath, double timeoutSeconds = 60) {
+    using Clock = std::chrono::steady_clock;
+    KillResult r;
+    const int in = ::inotify_init1(IN_NONBLOCK | IN_CLOEXEC);
+    if (in >= 0) ::inotify_add_watch(in, target.parent_path().c_str(), IN_CREATE);
+    const std::string prefix = ".~" + target.filename().string() + ".";
+    const auto start = Clock::now();
+    const pid_t pid = spawnProcess(argv, logPath);
+    auto elapsedUs = [&] { return std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - start).count(); };
+    auto exited = [&] {
+        int status = 0;
+        return ::waitpid(pid, &status, WNOHANG) == pid;
+    };
+    if (afterWriteStartUs >= 0) {
+        alignas(inotify_event) char buf[4096];
+        while (!r.sawWrite && elapsedUs() < static_cast<long>(timeoutSeconds * 1e6)) {
+            pollfd p{in, POLLIN, 0};
+            if (::poll(&p, 1, 5) > 0) {
+                const ssize_t n = ::read(in, buf, sizeof buf);
+                for (ssize_t off = 0; off < n;) {
+                    const auto* ev = reinterpret_cast<const inotify_event*>(buf + off);
+                    if (ev->len && std::string(ev->name).rfind(prefix, 0) == 0) r.sawWrite = true;
+                    off += static_cast<ssize_t>(sizeof(inotify_event) + ev->len);
+                }
+            } else if (exited()) {
+                r.exitedFirst = true;
+                break;
+            }
+        }
+        r.writeSeenSeconds = static_cast<double>(elapsedUs()) * 1e-6;
+        const long until = elapsedUs() + afterWriteStartUs;
+        while (r.sawWrite && !r.exitedFirst && elapsedUs() < until) {
+            if (exited()) r.exitedFirst = true;
+            else std::this_thread::sleep_for(std::chrono::microseconds(50));
+        }
+    } else {
+        while (elapsedUs() < afterLaunchUs) {
+            if (exited()) {
+                r.exitedFirst = true;
+                break;
+            }
+            std::this_thread::sleep_for(std::chrono::microseconds(200));
+        }
+    }
+    if (!r.exitedFirst) {
+        ::kill(pid, SIGKILL);
+        int status = 0;
+        ::waitpid(pid, &status, 0);
+        r.exitedFirst = WIFEXITED(status);  // finished just before the signal
+    }
+    if (in >= 0) ::close(in);
+    return r;
+}
+
+inline long microsecondsFromWriteToExit(const std::vector<std::string>& argv, const std::filesystem::path& target,
+                                        const std::string& logPath) {
+    // The window is the temporary file's life: created (IN_CREATE) until renamed over the target
+    // (IN_MOVED_FROM), both seen by inotify as they happen.
+    using Clock = std::chrono::steady_clock;
+    const int in = ::inotify_init1(IN_NONBLOCK | IN_CLOEXEC);
+    ::inotify_add_watch(in, target.parent_path().c_str(), IN_CREATE | IN_MOVED_FROM);
+    const std::string prefix = ".~" + target.filename().string() + ".";
+    const pid_t pid = spawnProcess(argv, logPath);
+    Clock::time_point created{}, renamed{};
+    bool seenCreate = false, seenRename = false, done = false;
+    alignas(inotify_event) char buf[4096];
+    while (!seenRename && !done) {
+        pollfd p{in, POLLIN, 0};
+        if (::poll(&p, 1, 2) > 0) {
+            const ssize_t n = ::read(in, buf, sizeof buf);
+            const auto now = Clock::now();
+            for (ssize_t off = 0; off < n;) {
+                const auto* ev = reinterpret_cast<const inotify_event*>(buf + off);
+                if (ev->len && std::string(ev->name).rfind(prefix, 0) == 0) {
+                    if ((ev->mask & IN_CREATE) && !seenCreate) seenCreate = true, created = now;
+                    if ((ev->mask & IN_MOVED_FROM) && seenCreate) seenRename = true, renamed = now;
+                }
+                off += static_cast<ssize_t>(sizeof(inotify_event) + ev->len);
+            }
+        } else {
+            int status = 0;
+            done = ::waitpid(pid, &status, WNOHANG) == pid;
+        }
+    }
+    if (!done) {
+        int status = 0;
+        ::waitpid(pid, &status, 0);
+    }
+    ::close(in);
+    if (!seenRename) return -1;
+    return std::chrono::duration_cast<std::chrono::microseconds>(renamed - created).count();
+}
+
+}  // namespace fenestra::test
