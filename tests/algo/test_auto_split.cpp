@@ -35,7 +35,13 @@ std::vector<int> edgesInside(const std::vector<int>& edges, int lo, int hi) {
     return out;
 }
 
-class AutoSplitModes : public ::testing::TestWithParam<AutoSplitMode> {};
+class AutoSplitModes : public ::testing::TestWithParam<AutoSplitMode> {
+protected:
+    // The clustering modes split where the kind of row changes: at the window's outer edge. The
+    // grid mode snaps to the strongest edge nearby, which on these façades is the frame/glass edge,
+    // one frame width (6 px) inside.
+    int tolerance() const { return GetParam() == AutoSplitMode::Grid ? 7 : 1; }
+};
 
 TEST_P(AutoSplitModes, FindsTheWindowRowsAndColumnsWithin1px) {
     for (bool shadow : {false, true}) {
@@ -47,14 +53,14 @@ TEST_P(AutoSplitModes, FindsTheWindowRowsAndColumnsWithin1px) {
         SCOPED_TRACE(shadow ? "with shadow" : "no shadow");
         const SplitResult h = autoSplit(f.image, std::span(&whole, 1), SplitDirection::Horizontal, p);
         ASSERT_EQ(h.regions.size(), 1u);
-        expectEdgesWithin(h.regions[0].splits, f.rowEdges, 1);
+        expectEdgesWithin(h.regions[0].splits, f.rowEdges, tolerance());
         // wall / window / wall … alternate, wall first
         ASSERT_EQ(h.regions[0].segmentLabels.size(), f.rowEdges.size() + 1);
         for (std::size_t i = 0; i < h.regions[0].segmentLabels.size(); ++i)
             EXPECT_EQ(h.regions[0].segmentLabels[i], static_cast<int>(i % 2));
         EXPECT_EQ(h.rowLabels.size(), static_cast<std::size_t>(f.image.height));
         const SplitResult v = autoSplit(f.image, std::span(&whole, 1), SplitDirection::Vertical, p);
-        expectEdgesWithin(v.regions[0].splits, f.columnEdges, 1);
+        expectEdgesWithin(v.regions[0].splits, f.columnEdges, tolerance());
         EXPECT_GE(h.ms.totalMs, h.ms.dpMs);
     }
 }
@@ -69,7 +75,7 @@ TEST_P(AutoSplitModes, ExactAndDecimatedLowpassGiveTheSameSplits) {
         p.exactLowpass = true;
         const SplitResult exact = autoSplit(f.image, std::span(&whole, 1), d, p);
         EXPECT_EQ(fast.regions[0].splits, exact.regions[0].splits);
-        expectEdgesWithin(exact.regions[0].splits, d == SplitDirection::Horizontal ? f.rowEdges : f.columnEdges, 1);
+        expectEdgesWithin(exact.regions[0].splits, d == SplitDirection::Horizontal ? f.rowEdges : f.columnEdges, tolerance());
     }
 }
 
@@ -81,8 +87,8 @@ TEST_P(AutoSplitModes, MetaImageChainsPlaceNoSplitAtTheRegionBoundary) {
     const std::vector<PixelRect> regions = {{0, 0, f.image.width, cut}, {0, cut, f.image.width, f.image.height - cut}};
     const SplitResult h = autoSplit(f.image, regions, SplitDirection::Horizontal, defaultAutoSplitParams(GetParam()));
     ASSERT_EQ(h.regions.size(), 2u);
-    expectEdgesWithin(h.regions[0].splits, edgesInside(f.rowEdges, 0, cut), 1);
-    expectEdgesWithin(h.regions[1].splits, edgesInside(f.rowEdges, cut, f.image.height), 1);
+    expectEdgesWithin(h.regions[0].splits, edgesInside(f.rowEdges, 0, cut), tolerance());
+    expectEdgesWithin(h.regions[1].splits, edgesInside(f.rowEdges, cut, f.image.height), tolerance());
     // Wall rows get one label in both regions, window rows the other: wall, window, wall, ...
     for (const RegionSplit& r : h.regions) {
         ASSERT_EQ(r.segmentLabels.size(), 5u);
@@ -99,18 +105,57 @@ TEST_P(AutoSplitModes, MetaImageOfTwoFloorBandsSharesLabelsAndColumns) {
     const std::vector<PixelRect> regions = {a, b};
     const SplitResult v = autoSplit(f.image, regions, SplitDirection::Vertical, defaultAutoSplitParams(GetParam()));
     ASSERT_EQ(v.regions.size(), 2u);
-    expectEdgesWithin(v.regions[0].splits, f.columnEdges, 1);
-    expectEdgesWithin(v.regions[1].splits, f.columnEdges, 1);
+    expectEdgesWithin(v.regions[0].splits, f.columnEdges, tolerance());
+    expectEdgesWithin(v.regions[1].splits, f.columnEdges, tolerance());
     // The same kind of column has the same label in both regions.
     EXPECT_EQ(v.regions[0].segmentLabels, v.regions[1].segmentLabels);
     EXPECT_EQ(v.rowLabels.size(), static_cast<std::size_t>(2 * f.image.width));
 }
 
 std::string modeName(const ::testing::TestParamInfo<AutoSplitMode>& param) {
-    return param.param == AutoSplitMode::Paper ? "Paper" : "Improved";
+    return param.param == AutoSplitMode::Paper ? "Paper" : param.param == AutoSplitMode::Improved ? "Improved" : "Grid";
 }
 
-INSTANTIATE_TEST_SUITE_P(Both, AutoSplitModes, ::testing::Values(AutoSplitMode::Paper, AutoSplitMode::Improved), modeName);
+INSTANTIATE_TEST_SUITE_P(All, AutoSplitModes, ::testing::Values(AutoSplitMode::Paper, AutoSplitMode::Improved, AutoSplitMode::Grid), modeName);
+
+TEST(AutoSplitGrid, RanksAlternativesBestFirstAndTheBestIsTheResult) {
+    const GeneratedFacade f = generateFacade(noisyFacade());
+    const PixelRect whole{0, 0, f.image.width, f.image.height};
+    const AutoSplitParams p = defaultAutoSplitParams(AutoSplitMode::Grid);
+    EXPECT_EQ(p.k, 0) << "the default chooses k itself";
+    const SplitResult h = autoSplit(f.image, std::span(&whole, 1), SplitDirection::Horizontal, p);
+    ASSERT_GE(h.alternatives.size(), 2u);
+    EXPECT_EQ(h.alternatives[0].regions[0].splits, h.regions[0].splits);
+    EXPECT_EQ(h.alternatives[0].regions[0].segmentLabels, h.regions[0].segmentLabels);
+    for (std::size_t i = 1; i < h.alternatives.size(); ++i) {
+        EXPECT_LE(h.alternatives[i - 1].score, h.alternatives[i].score);
+        EXPECT_NE(h.alternatives[i - 1].description, h.alternatives[i].description);
+    }
+    // Two kinds of row (wall, window) on this façade: k = 2 is chosen, and a lattice of 4 floors found.
+    EXPECT_EQ(h.alternatives[0].k, 2);
+    EXPECT_NE(h.alternatives[0].description.find("lattice"), std::string::npos) << h.alternatives[0].description;
+    // Forcing k keeps every alternative at that k.
+    AutoSplitParams k3 = p;
+    k3.k = 3;
+    for (const SplitAlternative& a : autoSplit(f.image, std::span(&whole, 1), SplitDirection::Horizontal, k3).alternatives) EXPECT_EQ(a.k, 3);
+}
+
+TEST(AutoSplitGrid, KZeroIsOnlyForTheGridMode) {
+    const GeneratedFacade f = generateFacade(noisyFacade());
+    const PixelRect whole{0, 0, f.image.width, f.image.height};
+    AutoSplitParams p = defaultAutoSplitParams(AutoSplitMode::Paper);
+    p.k = 0;
+    EXPECT_THROW(autoSplit(f.image, std::span(&whole, 1), SplitDirection::Horizontal, p), InvalidArgumentError);
+    p = defaultAutoSplitParams(AutoSplitMode::Grid);
+    p.k = -1;
+    EXPECT_THROW(autoSplit(f.image, std::span(&whole, 1), SplitDirection::Horizontal, p), InvalidArgumentError);
+    p.k = 0;
+    p.grid.lambda = -1.0;
+    EXPECT_THROW(autoSplit(f.image, std::span(&whole, 1), SplitDirection::Horizontal, p), InvalidArgumentError);
+    const PixelRect thin{0, 0, f.image.width, 2};
+    p.grid.lambda = 1.0;
+    EXPECT_THROW(autoSplit(f.image, std::span(&thin, 1), SplitDirection::Horizontal, p), InvalidArgumentError);
+}
 
 TEST(AutoSplit, DecimatedLowpassIsCloseToTheExactFilter) {
     const GeneratedFacade f = generateFacade(noisyFacade());

@@ -178,7 +178,12 @@ void validate(const ImageRgb8& image, std::span<const PixelRect> regions, SplitD
     if (image.data.size() != static_cast<std::size_t>(image.width) * image.height * 3)
         throw InvalidArgumentError("auto-split: image buffer does not match its size");
     if (regions.empty()) throw InvalidArgumentError("auto-split: no region given");
-    if (p.k < 1) throw InvalidArgumentError("auto-split: k must be >= 1, got " + std::to_string(p.k));
+    const bool grid = p.mode == AutoSplitMode::Grid;
+    if (p.k < (grid ? 0 : 1))
+        throw InvalidArgumentError(std::string("auto-split: k must be >= ") + (grid ? "0 (0 = automatic)" : "1") + ", got " +
+                                   std::to_string(p.k));
+    if (grid && (!std::isfinite(p.grid.lambda) || p.grid.lambda < 0.0))
+        throw InvalidArgumentError("auto-split: lambda must be finite and >= 0, got " + std::to_string(p.grid.lambda));
     if (!std::isfinite(p.lambda) || p.lambda < 0.0)
         throw InvalidArgumentError("auto-split: lambda must be finite and >= 0, got " + std::to_string(p.lambda));
     if (p.featureSamples < 0)
@@ -191,6 +196,9 @@ void validate(const ImageRgb8& image, std::span<const PixelRect> regions, SplitD
             throw InvalidArgumentError("auto-split: region " + rectText(r) + " is not inside the " +
                                        std::to_string(image.width) + "x" + std::to_string(image.height) + " image");
         rows += dir == SplitDirection::Horizontal ? r.h : r.w;
+        if (grid && (dir == SplitDirection::Horizontal ? r.h : r.w) < 3)
+            throw InvalidArgumentError("auto-split: region " + rectText(r) + " has fewer than 3 " +
+                                       (dir == SplitDirection::Horizontal ? "rows" : "columns"));
     }
     const char* unit = dir == SplitDirection::Horizontal ? "rows" : "columns";
     if (p.k > rows)
@@ -199,6 +207,50 @@ void validate(const ImageRgb8& image, std::span<const PixelRect> regions, SplitD
     if (rows > kAutoSplitMaxRows)
         throw InvalidArgumentError("auto-split: " + std::to_string(rows) + " " + unit + " exceed the limit of " +
                                    std::to_string(kAutoSplitMaxRows));
+}
+
+SplitResult gridAutoSplit(const ImageRgb8& image, std::span<const PixelRect> regions, SplitDirection dir,
+                          const AutoSplitParams& params) {
+    const auto t0 = Clock::now();
+    GridSplitParams gp = params.grid;
+    gp.k = params.k;
+    std::vector<GridCandidate> cands = gridSplit(image, regions, dir, gp);
+    SplitResult result;
+    for (GridCandidate& c : cands) {
+        SplitAlternative a;
+        a.k = c.k;
+        a.score = c.score;
+        a.description = std::move(c.description);
+        for (std::size_t r = 0; r < regions.size(); ++r) a.regions.push_back({std::move(c.splits[r]), std::move(c.segmentLabels[r])});
+        result.alternatives.push_back(std::move(a));
+    }
+    // Labels numbered by first appearance over the meta-image, as in the other modes.
+    for (SplitAlternative& a : result.alternatives) {
+        std::vector<int> canon(static_cast<std::size_t>(std::max(1, a.k)) + 1, -1);
+        int next = 0;
+        for (RegionSplit& rs : a.regions)
+            for (int& l : rs.segmentLabels) {
+                if (static_cast<std::size_t>(l) >= canon.size()) canon.resize(static_cast<std::size_t>(l) + 1, -1);
+                if (canon[static_cast<std::size_t>(l)] < 0) canon[static_cast<std::size_t>(l)] = next++;
+                l = canon[static_cast<std::size_t>(l)];
+            }
+        a.k = std::max(a.k, next);
+    }
+    result.regions = result.alternatives.front().regions;
+    const bool horizontal = dir == SplitDirection::Horizontal;
+    for (std::size_t r = 0; r < regions.size(); ++r) {
+        const int start = horizontal ? regions[r].y : regions[r].x;
+        const int len = horizontal ? regions[r].h : regions[r].w;
+        const RegionSplit& rs = result.regions[r];
+        std::size_t seg = 0;
+        for (int i = 0; i < len; ++i) {
+            while (seg < rs.splits.size() && start + i >= rs.splits[seg]) ++seg;
+            result.rowLabels.push_back(rs.segmentLabels[seg]);
+        }
+    }
+    result.ms.dpMs = msSince(t0);
+    result.ms.totalMs = result.ms.dpMs;
+    return result;
 }
 
 }  // namespace
@@ -224,8 +276,11 @@ AutoSplitParams defaultAutoSplitParams(AutoSplitMode mode) {
     p.mode = mode;
     if (mode == AutoSplitMode::Paper) {
         p.lambda = kPaperLambda;
-    } else {
+    } else if (mode == AutoSplitMode::Improved) {
         p.lambda = kImprovedLambda;
+    } else {
+        p.k = 0;  // automatic
+        p.lambda = p.grid.lambda;
     }
     return p;
 }
@@ -233,6 +288,7 @@ AutoSplitParams defaultAutoSplitParams(AutoSplitMode mode) {
 SplitResult autoSplit(const ImageRgb8& image, std::span<const PixelRect> regions, SplitDirection dir,
                       const AutoSplitParams& params) {
     validate(image, regions, dir, params);
+    if (params.mode == AutoSplitMode::Grid) return gridAutoSplit(image, regions, dir, params);
     const auto tStart = Clock::now();
     SplitResult result;
     const bool horizontal = dir == SplitDirection::Horizontal;
@@ -381,6 +437,7 @@ SplitResult autoSplit(const ImageRgb8& image, std::span<const PixelRect> regions
         result.regions.push_back(std::move(rs));
     }
     result.rowLabels = std::move(labels);
+    result.alternatives.push_back({result.regions, k, 0.0, "k=" + std::to_string(k)});
     result.ms.dpMs = msSince(t0);
     result.ms.totalMs = msSince(tStart);
     return result;

@@ -1,6 +1,7 @@
 #pragma once
-// Automatic façade split (Musialski et al. 2012, "Interactive Coherence-Based Façade Modeling",
-// Sec. 4.1): pixel rows (or columns) of a region are clustered into k kinds with WPGMA on the
+// Automatic façade split. Default: the façade-grid mode (AutoSplitMode::Grid, window_grid.h) that
+// finds window rows / columns from edge profiles. The paper's modes (Musialski et al. 2012,
+// "Interactive Coherence-Based Façade Modeling", Sec. 4.1): pixel rows (or columns) of a region are clustered into k kinds with WPGMA on the
 // distance 1 - |NCC|, and a 1-D Potts dynamic programme regularises the labels so that split
 // lines fall only where the kind of row changes.
 //
@@ -18,10 +19,12 @@
 //
 // See docs/autosplit.md for the algorithm, the choices and measured speed/accuracy.
 
-#include "algo/image.h"
+#include "model/image.h"
+#include "algo/photo/window_grid.h"
 #include "model/geometry.h"
 
 #include <span>
+#include <string>
 #include <vector>
 
 namespace fenestra {
@@ -31,12 +34,16 @@ enum class AutoSplitMode {
     /// cut at k, medoid representatives, Potts DP with weight lambda.
     Paper,
     /// The paper's pipeline plus the changes measured to help on the CMP photos (docs/autosplit.md):
-    /// see AutoSplitParams for what it changes.
+    /// see AutoSplitParams for what it changes. (The default before the façade-grid mode.)
     Improved,
+    /// The default: window rows / window columns from edge profiles, k chosen automatically, a
+    /// periodicity and mirror prior, lines snapped to edges (algo/photo/window_grid.h).
+    Grid,
 };
 
 struct AutoSplitParams {
-    int k = 2;              ///< number of row kinds (clusters), >= 1
+    /// number of row kinds (clusters), >= 1; Grid mode: 0 = chosen automatically (its default)
+    int k = 2;
     double lambda = 4.0;    ///< Potts weight, in units of the data term (1 - |NCC| per row); >= 0
     AutoSplitMode mode = AutoSplitMode::Paper;
     /// Samples per channel and row fed to the NCC (rows are area-averaged to this length; 0 = the
@@ -58,6 +65,9 @@ struct AutoSplitParams {
     /// when cutting the dendrogram from the top (WPGMA's last merges are often single outlier
     /// rows, so the plain cut at k = 2 tends to separate one odd row from all the rest).
     double minClusterFraction = 0.2;
+
+    /// Options of the Grid mode (its k and lambda are `k` and `grid.lambda`; `lambda` above is unused).
+    GridSplitParams grid;
 };
 
 /// The split of one region of the meta-image.
@@ -68,6 +78,14 @@ struct RegionSplit {
     /// Cluster label of each of the splits.size()+1 segments. Labels are 0..k-1, numbered by first
     /// appearance over the whole meta-image (regions in the given order, rows top to bottom).
     std::vector<int> segmentLabels;
+};
+
+/// One ranked candidate split of the whole meta-image (Grid mode: several; other modes: the result).
+struct SplitAlternative {
+    std::vector<RegionSplit> regions;  ///< one per input region
+    int k = 0;
+    double score = 0.0;                ///< lower is better; comparable only within one result
+    std::string description;           ///< e.g. "k=2, lattice"
 };
 
 /// Wall-clock milliseconds per phase.
@@ -83,7 +101,10 @@ struct SplitResult {
     std::vector<RegionSplit> regions;  ///< one per input region, same order
     /// Label of every row of the meta-image (regions concatenated in order), same numbering as
     /// segmentLabels.
+    /// (Grid mode: the label of the segment each row lies in.)
     std::vector<int> rowLabels;
+    /// Ranked candidates, best first; alternatives[0] equals `regions`. At least one.
+    std::vector<SplitAlternative> alternatives;
     SplitTimings ms;
 };
 
@@ -101,7 +122,7 @@ std::vector<float> lowFrequencyImage(const ImageRgb8& image, bool exact);
 inline constexpr int kAutoSplitMaxRows = 8192;
 
 /// Throws InvalidArgumentError for an empty region list, a region that is empty or not inside the
-/// image, an empty image, k < 1, k larger than the number of rows (columns) of the meta-image, more
+/// image, an empty image, k < 1 (k < 0 in Grid mode), k larger than the number of rows (columns) of the meta-image, more
 /// than kAutoSplitMaxRows rows, a lambda that is negative or not finite, or featureSamples < 0.
 SplitResult autoSplit(const ImageRgb8& image, std::span<const PixelRect> regions, SplitDirection dir,
                       const AutoSplitParams& params);
