@@ -231,6 +231,19 @@ void FacadeView::render(const render::ViewRect& rect, int) {
         m_fitPending = false;
     }
     m_state.fill = static_cast<render::FillMode>(m_studio.fillMode());
+    m_state.previewLines.clear();
+    if (const AutoSplitPreview* p = m_studio.autoSplitPreview(); p && p->plan.revision == doc.revision()) {
+        for (const AutoSplitApplication& a : p->plan.options[static_cast<std::size_t>(p->index)].apps) {
+            const Rect r = doc.tree().shape(a.node).rect;
+            const double ox = render::FacadeRenderer::layoutOffset(doc, doc.facadeIndexOf(a.node));
+            for (double at : a.positions) {
+                if (a.direction == SplitDirection::Horizontal)
+                    m_state.previewLines.emplace_back(Vec2{r.x + ox, at}, Vec2{r.right() + ox, at});
+                else
+                    m_state.previewLines.emplace_back(Vec2{at + ox, r.y}, Vec2{at + ox, r.bottom()});
+            }
+        }
+    }
     m_renderer->draw(m_studio.session(), m_camera, rect, m_state);
 }
 

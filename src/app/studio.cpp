@@ -178,12 +178,7 @@ void Studio::invoke(const std::string& id) {
         m_prompt = {id, std::move(label), std::move(key), std::move(value), true, true};
     };
     if (id == "autosplit") {
-        ActionArgs args;
-        args.named["dir"] = toString(m_autoSplit.direction);
-        args.named["k"] = std::to_string(m_autoSplit.k);
-        if (m_autoSplit.lambda >= 0) args.named["lambda"] = std::to_string(m_autoSplit.lambda);
-        args.named["mode"] = m_autoSplit.mode ? "improved" : "paper";
-        runAction(id, args);
+        runAction(id, autoSplitArgs());
     } else if (id == "save" && m_session.projectPath().empty()) {
         if (!m_defaultSavePath.empty()) {
             ActionArgs args;
@@ -212,6 +207,46 @@ void Studio::invoke(const std::string& id) {
     } else {
         runAction(id);
     }
+}
+
+ActionArgs Studio::autoSplitArgs() const {
+    static const char* modes[] = {"paper", "improved", "grid"};
+    ActionArgs args;
+    const int mode = std::clamp(m_autoSplit.mode, 0, 2);
+    args.named["dir"] = toString(m_autoSplit.direction);
+    // k = 0 means automatic; only the grid mode has that, the clustering modes then use their 2.
+    if (m_autoSplit.k > 0 || mode == 2) args.named["k"] = std::to_string(m_autoSplit.k);
+    if (m_autoSplit.lambda >= 0) args.named["lambda"] = std::to_string(m_autoSplit.lambda);
+    args.named["mode"] = modes[mode];
+    return args;
+}
+
+void Studio::startAutoSplitPreview() {
+    const ActionArgs args = autoSplitArgs();
+    AutoSplitPreview p;
+    p.plan = planAutoSplit(m_session, *m_images, args.shapesOrSelection(m_session), args.direction(), autoSplitParamsFromArgs(args));
+    m_autoSplitPreview = std::move(p);
+    requestRedraw();
+}
+
+void Studio::nextAutoSplitAlternative() {
+    if (!m_autoSplitPreview) throw InvalidStateError("no auto-split preview: press A first");
+    AutoSplitPreview& p = *m_autoSplitPreview;
+    p.index = (p.index + 1) % static_cast<int>(p.plan.options.size());
+    requestRedraw();
+}
+
+int Studio::acceptAutoSplitPreview() {
+    if (!m_autoSplitPreview) throw InvalidStateError("no auto-split preview to accept: press A first");
+    const AutoSplitPreview p = std::move(*m_autoSplitPreview);
+    m_autoSplitPreview.reset();
+    requestRedraw();
+    return applyAutoSplitPlan(m_session, p.plan, p.index);
+}
+
+void Studio::cancelAutoSplitPreview() {
+    if (m_autoSplitPreview) requestRedraw();
+    m_autoSplitPreview.reset();
 }
 
 bool Studio::openFile(const std::string& path) {
@@ -285,6 +320,14 @@ void Studio::requestQuit() {
 
 std::string Studio::statusLine() const {
     const OperationLog& l = m_session.document().log();
+    if (m_autoSplitPreview) {
+        const AutoSplitPreview& p = *m_autoSplitPreview;
+        const AutoSplitPlan::Option& o = p.plan.options[static_cast<std::size_t>(p.index)];
+        char buf[320];
+        std::snprintf(buf, sizeof buf, "Auto-split preview %d/%zu: %s, %d line(s)  |  N next, Enter or A apply, Esc cancel", p.index + 1,
+                      p.plan.options.size(), o.description.c_str(), o.lines);
+        return buf;
+    }
     char buf[256];
     std::snprintf(buf, sizeof buf, "split-ops %d  selection-ops %d  attribute-ops %d  undo %d  modeling time %d:%02d  |  %zu shapes, %zu selected%s",
                   l.splitOps, l.selectionOps, l.attributeOps, l.undoOps, int(l.modelingSeconds) / 60, int(l.modelingSeconds) % 60,

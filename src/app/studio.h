@@ -54,9 +54,18 @@ struct LogEntry {
 
 struct AutoSplitSettings {
     SplitDirection direction = SplitDirection::Horizontal;
-    int k = 2;
+    int k = 0;             // 0: automatic (grid mode); paper/improved use 2 then
     float lambda = -1.0f;  // < 0: the mode's default
-    int mode = 1;          // 0 paper, 1 improved (the default: better on real photos, docs/autosplit.md)
+    int mode = 2;          // 0 paper, 1 improved, 2 grid (the default: best on real photos, docs/autosplit.md)
+};
+
+/// An automatic split shown in the façade view but not applied yet (key A): its ranked
+/// alternatives, the one on screen, and the selection it was computed for. N shows the next-best,
+/// Enter (or A again) applies the one shown as ONE undo step, Esc drops it. Any document change
+/// drops it too.
+struct AutoSplitPreview {
+    AutoSplitPlan plan;
+    int index = 0;
 };
 
 class Studio {
@@ -93,6 +102,20 @@ public:
     Tool tool() const { return m_tool; }
     void setTool(Tool t);
     AutoSplitSettings& autoSplit() { return m_autoSplit; }
+    /// The tool-bar auto-split parameters as action arguments (dir, k, lambda, mode).
+    ActionArgs autoSplitArgs() const;
+    /// The pending auto-split preview, or nullptr.
+    const AutoSplitPreview* autoSplitPreview() const { return m_autoSplitPreview ? &*m_autoSplitPreview : nullptr; }
+    /// Computes the ranked alternatives for the selection with the tool-bar parameters and shows
+    /// the best as a preview (the document is unchanged). Throws what planAutoSplit throws.
+    void startAutoSplitPreview();
+    /// Shows the next-ranked alternative (wraps around). Throws InvalidStateError without a preview.
+    void nextAutoSplitAlternative();
+    /// Applies the alternative shown as one undo step, ends the preview; returns the lines added.
+    /// Throws InvalidStateError without a preview (or when the document changed meanwhile).
+    int acceptAutoSplitPreview();
+    /// Drops the preview (no-op without one).
+    void cancelAutoSplitPreview();
     int fillMode() const { return m_fillMode; }  // render::FillMode as int
     void setFillMode(int m) { m_fillMode = m; requestRedraw(); }
     View* view(const std::string& name);
@@ -180,6 +203,7 @@ private:
 
     Tool m_tool = Tool::Select;
     AutoSplitSettings m_autoSplit;
+    std::optional<AutoSplitPreview> m_autoSplitPreview;
     int m_fillMode = 0;
     int m_redrawFrames = 2;
     bool m_quit = false;

@@ -72,14 +72,41 @@ void registerStudioActions(ActionRegistry& r, Studio& st) {
                    }
                throw InvalidArgumentError("fill " + a.positional[0] + ": expected none, group, cluster, material or class");
            }});
-    r.add({"autosplit-params", "Auto-split parameters", "autosplit-params [dir=h|v] [k=K] [lambda=L] [mode=paper|improved]",
-           "Sets the tool-bar parameters that the A key uses.", "", OpCategory::None, nullptr, [&st](Session&, const ActionArgs& a) {
+    r.add({"autosplit-params", "Auto-split parameters", "autosplit-params [dir=h|v] [k=K] [lambda=L] [mode=grid|paper|improved]",
+           "Sets the tool-bar parameters that the A key uses (k=0: automatic, grid mode only).", "", OpCategory::None, nullptr,
+           [&st](Session&, const ActionArgs& a) {
                AutoSplitSettings& p = st.autoSplit();
                if (a.has("dir")) p.direction = a.direction();
                p.k = a.integerOr("k", p.k);
+               if (p.k < 0) throw InvalidArgumentError("k=" + std::to_string(p.k) + ": k must be >= 0 (0 = automatic)");
                p.lambda = float(a.numberOr("lambda", p.lambda));
-               if (a.has("mode")) p.mode = a.string("mode") == "improved" ? 1 : 0;
+               if (a.has("mode")) {
+                   const std::string m = a.string("mode");
+                   if (m == "paper") p.mode = 0;
+                   else if (m == "improved") p.mode = 1;
+                   else if (m == "grid") p.mode = 2;
+                   else throw InvalidArgumentError("mode=" + m + ": expected grid, paper or improved");
+               }
            }});
+    // Ranked alternatives (docs/studio.md): A previews, N cycles, Enter (or A again) applies one undo step, Esc drops.
+    r.add({"autosplit-preview", "Auto-split (preview)", "autosplit-preview",
+           "Shows the automatic split of the selection with the tool-bar parameters without applying it; N shows the next-best alternative, "
+           "Enter or A applies the one shown (one undo step), Esc drops it.",
+           "A", OpCategory::None, [](const Session& s) { return !s.document().facades().empty(); }, [&st](Session&, const ActionArgs&) {
+               if (st.autoSplitPreview()) {
+                   st.acceptAutoSplitPreview();
+               } else {
+                   st.startAutoSplitPreview();
+               }
+           }});
+    r.add({"autosplit-next", "Next auto-split alternative", "autosplit-next", "Shows the next-best ranked alternative of the auto-split preview.", "N",
+           OpCategory::None, nullptr, [&st](Session&, const ActionArgs&) { st.nextAutoSplitAlternative(); }});
+    r.add({"autosplit-accept", "Accept auto-split", "autosplit-accept", "Applies the auto-split alternative shown (one undo step).", "Enter",
+           OpCategory::None, nullptr, [&st](Session&, const ActionArgs&) {
+               if (st.autoSplitPreview()) st.acceptAutoSplitPreview();  // Enter also closes polygons: no error without a preview
+           }});
+    r.add({"autosplit-cancel", "Cancel auto-split preview", "autosplit-cancel", "Drops the auto-split preview; the document is unchanged.", "Esc",
+           OpCategory::None, nullptr, [&st](Session&, const ActionArgs&) { st.cancelAutoSplitPreview(); }});
     r.add({"palette", "Command palette", "palette", "Lists every action; type to filter, Enter runs.", "Ctrl+P", OpCategory::None, nullptr,
            [&st](Session&, const ActionArgs&) { st.openPalette(); }});
     r.add({"help", "Keyboard shortcuts", "help", "Shows every tool and shortcut.", "F1", OpCategory::None, nullptr,

@@ -33,6 +33,8 @@ Shortcut parse(const std::string& text) {
         else if (part.size() == 1 && std::isdigit(static_cast<unsigned char>(part[0]))) s.key = GLFW_KEY_0 + (part[0] - '0');
         else if (part.size() >= 2 && part[0] == 'F' && std::isdigit(static_cast<unsigned char>(part[1]))) s.key = GLFW_KEY_F1 + std::stoi(part.substr(1)) - 1;
         else if (part == "Delete") s.key = GLFW_KEY_DELETE;
+        else if (part == "Enter") s.key = GLFW_KEY_ENTER;
+        else if (part == "Esc") s.key = GLFW_KEY_ESCAPE;
     }
     return s;
 }
@@ -69,6 +71,10 @@ void Studio::buildUi() {
     if (m_session.document().revision() != m_lastRevision) {
         m_lastRevision = m_session.document().revision();
         requestRedraw();
+    }
+    if (m_autoSplitPreview && m_autoSplitPreview->plan.revision != m_session.document().revision()) {
+        m_autoSplitPreview.reset();
+        log(LogEntry::Info, "auto-split preview dropped: the document changed");
     }
 }
 
@@ -111,6 +117,10 @@ void Studio::menuBar() {
     if (ImGui::BeginMenu("Tools")) {
         for (const char* t : {"tool-select", "tool-split-h", "tool-split-v", "tool-remove-line", "tool-polygon", "tool-rectify"}) item(t);
         ImGui::Separator();
+        item("autosplit-preview");
+        item("autosplit-next");
+        item("autosplit-accept");
+        item("autosplit-cancel");
         item("autosplit");
         ImGui::EndMenu();
     }
@@ -162,16 +172,16 @@ void Studio::toolbarWindow(const StudioLayout& l) {
     if (ImGui::Combo("dir", &dir, "rows (h)\0columns (v)\0")) m_autoSplit.direction = dir == 0 ? SplitDirection::Horizontal : SplitDirection::Vertical;
     ImGui::SameLine();
     ImGui::SetNextItemWidth(80);
-    ImGui::InputInt("k", &m_autoSplit.k);
-    m_autoSplit.k = std::clamp(m_autoSplit.k, 2, 16);
+    ImGui::InputInt("k (0 auto)", &m_autoSplit.k);
+    m_autoSplit.k = std::clamp(m_autoSplit.k, 0, 16);
     ImGui::SameLine();
     ImGui::SetNextItemWidth(90);
     ImGui::DragFloat("lambda (<0 default)", &m_autoSplit.lambda, 0.05f, -1.0f, 1000.0f, "%.2f");
     ImGui::SameLine();
     ImGui::SetNextItemWidth(100);
-    ImGui::Combo("mode", &m_autoSplit.mode, "paper\0improved\0");
+    ImGui::Combo("mode", &m_autoSplit.mode, "paper\0improved\0grid\0");
     ImGui::SameLine();
-    if (ImGui::Button("Auto-split selection (A)")) invoke("autosplit");
+    if (ImGui::Button("Auto-split selection (A)")) invoke("autosplit-preview");
     ImGui::End();
 }
 

@@ -234,6 +234,7 @@ void FacadeRenderer::draw(const Session& session, const Camera2D& camera, const 
     const double spx = 1.0 / camera.zoom;
     if (state.hoveredLine.valid()) appendLine(t, state.hoveredLine.a, state.hoveredLine.b, 4.0 * spx, kHover);
     if (state.previewLine) appendLine(t, state.previewLine->first, state.previewLine->second, 2.0 * spx, kPreview);
+    for (const auto& [a, b] : state.previewLines) appendLine(t, a, b, 2.0 * spx, kPreview);
     for (std::size_t i = 0; i < state.pendingPoints.size(); ++i) {
         const Vec2 p = state.pendingPoints[i];
         appendRect(t, {p.x - 4 * spx, p.y - 4 * spx, 8 * spx, 8 * spx}, kPreview);

@@ -35,6 +35,7 @@ struct FacadeViewState {
     bool showPhoto = true;
     SplitLineRef hoveredLine;                   // drawn highlighted
     std::optional<std::pair<Vec2, Vec2>> previewLine;  // manual-split preview (façade units)
+    std::vector<std::pair<Vec2, Vec2>> previewLines;   // auto-split alternative being previewed (layout units)
     std::vector<Vec2> pendingPoints;            // polygon / rectify clicks in progress (façade units)
     bool closePending = false;                  // draw pendingPoints as a closed loop
 };

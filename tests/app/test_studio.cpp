@@ -105,7 +105,9 @@ TEST(ScriptedFlow, SyncSplitActsOnEveryMember) {
 }
 
 TEST(ScriptedFlow, AutoSplitFindsTheFloors) {
-    auto d = runScriptAndLoad("auto", "autosplit-params dir=h k=2\nautosplit 0 dir=h k=2");
+    // mode=improved: the clustering modes split at the outer window edge this test measures (the
+    // grid default lands on the frame/glass edge; tests/app/test_autosplit_preview.cpp covers it).
+    auto d = runScriptAndLoad("auto", "autosplit-params dir=h k=2\nautosplit 0 dir=h k=2 mode=improved");
     ASSERT_TRUE(d);
     const Shape& root = at(*d, "0");
     // 3 window floors between wall bands: 7 rows; every split line within 3 px of a true edge.
