@@ -270,13 +270,12 @@ LasHeader terrainHeader() {
 TEST(Copc, OurWriterMakesAnOctreeThatQueriesLikeABruteForceFilter) {
     const std::size_t n = 200000;
     const std::vector<uint8_t> recs = terrainScan(n, 3);
-    const LasHeader h = terrainHeader();
     test::TempDir dir;
     const std::string path = dir.file("terrain.copc.laz");
     CopcWriteOptions opt;
     opt.leafCapacity = 5000;
     opt.samplePerNode = 2000;
-    const CopcWriteResult w = writeCopc(path, h, recs.data(), n, opt);
+    const CopcWriteResult w = writeCopc(path, terrainHeader(), recs.data(), n, opt);
     EXPECT_GE(w.depth, 3);
     ASSERT_TRUE(CopcReader::isCopc(path));
     CopcReader r(path);
@@ -314,13 +313,10 @@ TEST(Copc, OurCopcFileDecodesIdenticallyInLazPerf) {
     (void)lazperf;
     const std::size_t n = 60000;
     const std::vector<uint8_t> recs = terrainScan(n, 4);
-    const LasHeader h = terrainHeader();
     test::TempDir dir;
     const std::string path = dir.file("t.copc.laz");
-    CopcWriteOptions opt;
-    opt.leafCapacity = 4000;
-    opt.samplePerNode = 1500;
-    (void)writeCopc(path, h, recs.data(), n, opt);
+    // The writer's defaults (10 000-point nodes): a handful of nodes over two levels.
+    (void)writeCopc(path, terrainHeader(), recs.data(), n);
     const std::vector<uint8_t> fileOrder = LazReader(path).decodeAll(1);
     const auto res = test::runOracle("node " + std::string(FENESTRA_SOURCE_DIR) + "/tests/oracles/laz_decode.js " + path);
     ASSERT_EQ(res.exitCode, 0) << res.output;

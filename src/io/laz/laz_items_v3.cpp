@@ -256,6 +256,17 @@ public:
         if (!m_ctx[c]) m_ctx[c] = std::make_unique<Point14Context>();
         m_ctx[c]->start(seed);
     }
+    /// Moves from channel `current` to `channel` (both set, with the items' `context`); a channel
+    /// without a last point in this chunk starts from the current channel's last point.
+    Point14Context& switchTo(uint32_t& current, uint32_t channel, uint32_t& context) {
+        if (unused(channel)) {
+            const Point14 seed = get(current).last;
+            start(channel, seed);
+        }
+        current = channel;
+        context = channel;
+        return get(channel);
+    }
 
 private:
     std::array<std::unique_ptr<Point14Context>, 4> m_ctx;
@@ -300,13 +311,7 @@ public:
             // Another scanner channel: from here on predict from that channel's last point; a
             // channel seen first in this chunk starts from the current channel's last point.
             const uint32_t channel = (m_current + xy.decodeSymbol(c->scannerChannel) + 1) & 3;
-            if (m_ctx.unused(channel)) {
-                const Point14 seed = c->last;
-                m_ctx.start(channel, seed);
-            }
-            m_current = channel;
-            context = channel;
-            c = &m_ctx.get(channel);
+            c = &m_ctx.switchTo(m_current, channel, context);
             c->last.scannerChannel = uint8_t(channel);
         }
         Point14& p = c->last;
@@ -511,13 +516,7 @@ public:
         if (changed & (1u << 6)) {
             const int diff = int(channel) - int(m_current);
             xy.encodeSymbol(c->scannerChannel, uint32_t(diff > 0 ? diff - 1 : diff + 3));
-            if (m_ctx.unused(channel)) {
-                const Point14 seed = c->last;
-                m_ctx.start(channel, seed);
-            }
-            m_current = channel;
-            context = channel;
-            c = &m_ctx.get(channel);
+            c = &m_ctx.switchTo(m_current, channel, context);
         }
         Point14& last = c->last;
 
