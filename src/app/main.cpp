@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> files;
     std::string script, screenshot, size = "1400x900", savePath, stateDir;
     bool noRecovery = false, verbose = false, listActions = false;
+    double autosaveSeconds = 60.0;
     cli.add_option("files", files, "Images (new façades), a project (.fenestra) or files a view accepts");
     cli.add_option("--script", script, "Action script to replay after opening the files (docs/scripting.md)");
     cli.add_option("--screenshot", screenshot, "Render offscreen after the script, write this PNG and exit");
@@ -27,6 +28,8 @@ int main(int argc, char** argv) {
     cli.add_flag("--list-actions", listActions, "Print every action (id, shortcut, syntax, help) as a Markdown table and exit");
     cli.add_flag("--verbose", verbose, "Print every action run and every message on stderr");
     cli.add_flag("--no-recovery", noRecovery, "Do not offer to recover the last session");
+    cli.add_option("--autosave-seconds", autosaveSeconds, "Seconds between autosaves of a modified document (default 60)")
+        ->check(CLI::Range(0.01, 86400.0));
     try {
         cli.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -60,6 +63,7 @@ int main(int argc, char** argv) {
     options.enableAutosave = !batch;
     options.offerRecovery = !batch && !noRecovery;
     options.stateDir = stateDir;
+    options.autosaveSeconds = autosaveSeconds;
     options.verbose = verbose;
     try {
         fenestra::Studio studio(options);
