@@ -91,6 +91,32 @@ void checkSchemaAndTruth(const nlohmann::json& j, const std::string& what) {
     std::vector<double> tf, tc;
     for (std::size_t k = 0; k + 1 < merged.size(); ++k) tf.push_back(glm::dot(to + 0.5 * (merged[k].second + merged[k + 1].first) * tv - o, v));
     for (double c : tw["columnLines"]) tc.push_back(glm::dot(to + c * tu - o, u));
+    // The leaf tiles (issue 11), in the wall frame: one region here, so they cover the wall rectangle once,
+    // and every window and the door of the truth has a tile of its own.
+    ASSERT_TRUE(w["tiles"].is_array() && w["regions"].is_array()) << what;
+    EXPECT_EQ(w["regions"].size(), 1u) << what;
+    double area = 0;
+    for (const auto& t : w["tiles"]) area += (t["u1"].get<double>() - t["u0"].get<double>()) * (t["v1"].get<double>() - t["v0"].get<double>());
+    EXPECT_NEAR(area, w["width"].get<double>() * w["height"].get<double>(), 1e-6 * area) << what;
+    std::vector<int> perTile(w["tiles"].size(), 0);
+    int elements = 0;
+    for (const char* kind : {"windows", "doors"})
+        for (const auto& e : tw[kind]) {
+            const glm::dvec3 c = to + (e["u"].get<double>() + 0.5 * e["width"].get<double>()) * tu + (e["v"].get<double>() + 0.5 * e["height"].get<double>()) * tv - o;
+            const double cu = glm::dot(c, u), cv = glm::dot(c, v);
+            int in = 0;
+            for (std::size_t k = 0; k < w["tiles"].size(); ++k) {
+                const auto& t = w["tiles"][k];
+                if (cu >= t["u0"].get<double>() && cu < t["u1"].get<double>() && cv >= t["v0"].get<double>() && cv < t["v1"].get<double>()) {
+                    ++perTile[k];
+                    ++in;
+                }
+            }
+            EXPECT_EQ(in, 1) << what << ": " << kind << " at u " << e["u"] << " v " << e["v"] << " in one tile";
+            ++elements;
+        }
+    EXPECT_EQ(elements, 30) << what;
+    EXPECT_EQ(*std::max_element(perTile.begin(), perTile.end()), 1) << what << ": no tile holds two elements";
     const auto ff = w["floor_lines"].get<std::vector<double>>(), fc = w["column_lines"].get<std::vector<double>>();
     ASSERT_EQ(ff.size(), tf.size()) << what << ": every floor line of the sample";
     ASSERT_EQ(fc.size(), tc.size()) << what << ": every column line of the sample";
