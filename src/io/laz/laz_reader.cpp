@@ -28,6 +28,11 @@ std::string fixedString(const uint8_t* p, std::size_t n) {
 
 std::string byteAt(uint64_t offset) { return "byte " + std::to_string(offset); }
 
+// The most points a chunk of `bytes` compressed bytes can hold. 50 000 identical points take ~300
+// bytes (~170 points per byte), so 1000 per byte (plus slack for tiny chunks) never refuses a real
+// chunk, while a corrupt count cannot make a reader allocate terabytes of records.
+bool plausibleChunk(uint64_t points, uint64_t bytes) { return points <= (bytes + 1024) * 1000; }
+
 }  // namespace
 
 LazReader::LazReader(const std::string& path) : m_path(path) {
@@ -139,6 +144,11 @@ void LazReader::readChunkTable() {
 
     if (m_laszip.compressor == uint16_t(Compressor::Pointwise)) {
         // Compressor 1: one stream for all points, no chunk table and no table pointer.
+        if (!plausibleChunk(total, dataEnd - dataStart)) {
+            m_damage = "the header's " + std::to_string(total) + " points cannot fit in " + std::to_string(dataEnd - dataStart) +
+                       " bytes of point data (0 of " + std::to_string(total) + " points readable)";
+            return;
+        }
         m_chunks.push_back({dataStart, dataEnd - dataStart, total, 0});
         return;
     }
@@ -190,7 +200,9 @@ void LazReader::readChunkTable() {
                 problem = "chunk table at byte " + std::to_string(tpos) + " is cut off";
             } else if (offset > tpos) {
                 problem = "chunk table at byte " + std::to_string(tpos) + " gives chunks that run past it (to byte " + std::to_string(offset) + ")";
-            } else if (first != total) {
+            } else if (first != total && std::all_of(chunks.begin(), chunks.end(), [](const ChunkInfo& c) {
+                           return c.byteSize > 0 && c.pointCount > 0 && plausibleChunk(c.pointCount, c.byteSize);
+                       })) {
                 problem = "chunk table lists " + std::to_string(first) + " points, the header says " + std::to_string(total);
                 if (first > total) {
                     // Keep the chunks the header's count covers.
@@ -201,11 +213,14 @@ void LazReader::readChunkTable() {
                 m_damage = problem + " (" + std::to_string(readablePoints()) + " of " + std::to_string(total) + " points readable)";
                 return;
             } else {
-                for (const ChunkInfo& c : chunks)
-                    if (c.byteSize == 0 || (c.pointCount == 0)) {
-                        problem = "chunk table lists an empty chunk";
+                for (std::size_t i = 0; i < chunks.size(); ++i) {
+                    const ChunkInfo& c = chunks[i];
+                    if (c.byteSize == 0 || c.pointCount == 0 || !plausibleChunk(c.pointCount, c.byteSize)) {
+                        problem = "chunk table entry " + std::to_string(i) + " (" + std::to_string(c.pointCount) + " points in " +
+                                  std::to_string(c.byteSize) + " bytes) is impossible";
                         break;
                     }
+                }
             }
             if (problem.empty()) {
                 m_chunks = std::move(chunks);
@@ -234,6 +249,11 @@ void LazReader::walkChunks(uint64_t chunksStart, uint64_t dataEnd, const std::st
             const uint64_t maxBytes = std::min<uint64_t>(dataEnd - std::min(offset, dataEnd), n * (m_header.recordLength + 8) + 64);
             if (maxBytes == 0) {
                 stop = "file ends at byte " + std::to_string(offset) + " before chunk " + std::to_string(m_chunks.size());
+                break;
+            }
+            if (!plausibleChunk(n, maxBytes)) {
+                stop = "chunk " + std::to_string(m_chunks.size()) + " at byte " + std::to_string(offset) + " cannot hold " + std::to_string(n) +
+                       " points in the " + std::to_string(maxBytes) + " bytes left";
                 break;
             }
             const std::vector<uint8_t> bytes = readBytes(offset, maxBytes);
