@@ -16,6 +16,7 @@
 #include <array>
 #include <cstring>
 #include <memory>
+#include <type_traits>
 
 namespace fenestra::laz {
 namespace {
@@ -793,43 +794,31 @@ public:
             };
             const bool v1 = it.version == 1, v2 = it.version == 2;
             if (forEncoding && !v2 && !(type == ItemType::Wavepacket13 && v1)) refuse("the writer encodes item version 2 only");
+            // Version 1 or 2 of an item: create that codec (constructor arguments `args`) and its slot.
+            auto choose = [&](auto& v1Codec, Op v1Op, auto& v2Codec, Op v2Op, auto... args) {
+                if (v1) {
+                    v1Codec = std::make_unique<typename std::decay_t<decltype(v1Codec)>::element_type>(args...);
+                    m_slots.push_back({v1Op, off});
+                } else if (v2) {
+                    v2Codec = std::make_unique<typename std::decay_t<decltype(v2Codec)>::element_type>(args...);
+                    m_slots.push_back({v2Op, off});
+                } else {
+                    refuse("only versions 1 and 2 exist for compressors 1 and 2");
+                }
+            };
             switch (type) {
                 case ItemType::Point10:
                     needSize(20);
                     if (i != 0) refuse("POINT10 must be the first item");
-                    if (v1) {
-                        m_p10v1 = std::make_unique<Point10V1>();
-                        m_slots.push_back({Op::Point10V1, off});
-                    } else if (v2) {
-                        m_p10v2 = std::make_unique<Point10V2>();
-                        m_slots.push_back({Op::Point10V2, off});
-                    } else {
-                        refuse("only versions 1 and 2 exist for compressors 1 and 2");
-                    }
+                    choose(m_p10v1, Op::Point10V1, m_p10v2, Op::Point10V2);
                     break;
                 case ItemType::GpsTime11:
                     needSize(8);
-                    if (v1) {
-                        m_gpsv1 = std::make_unique<GpsTime11V1>();
-                        m_slots.push_back({Op::GpsV1, off});
-                    } else if (v2) {
-                        m_gpsv2 = std::make_unique<GpsTime11V2>();
-                        m_slots.push_back({Op::GpsV2, off});
-                    } else {
-                        refuse("only versions 1 and 2 exist for compressors 1 and 2");
-                    }
+                    choose(m_gpsv1, Op::GpsV1, m_gpsv2, Op::GpsV2);
                     break;
                 case ItemType::Rgb12:
                     needSize(6);
-                    if (v1) {
-                        m_rgbv1 = std::make_unique<Rgb12V1>();
-                        m_slots.push_back({Op::RgbV1, off});
-                    } else if (v2) {
-                        m_rgbv2 = std::make_unique<Rgb12V2>();
-                        m_slots.push_back({Op::RgbV2, off});
-                    } else {
-                        refuse("only versions 1 and 2 exist for compressors 1 and 2");
-                    }
+                    choose(m_rgbv1, Op::RgbV1, m_rgbv2, Op::RgbV2);
                     break;
                 case ItemType::Wavepacket13:
                     needSize(29);
@@ -839,15 +828,7 @@ public:
                     break;
                 case ItemType::Byte:
                     if (it.size == 0) refuse("size must be at least 1");
-                    if (v1) {
-                        m_bytev1 = std::make_unique<ByteV1>(it.size);
-                        m_slots.push_back({Op::ByteV1, off});
-                    } else if (v2) {
-                        m_bytev2 = std::make_unique<ByteV2>(it.size);
-                        m_slots.push_back({Op::ByteV2, off});
-                    } else {
-                        refuse("only versions 1 and 2 exist for compressors 1 and 2");
-                    }
+                    choose(m_bytev1, Op::ByteV1, m_bytev2, Op::ByteV2, uint32_t(it.size));
                     break;
                 default:
                     refuse("not an item of compressors 1 and 2");
