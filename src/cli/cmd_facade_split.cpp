@@ -6,11 +6,15 @@
 // each wall into floors and tiles, replicate occluded floors. Writes OUT as one JSON object
 // {"walls": [...], "ms": {stage: milliseconds}} (docs/lidar_facade_split.md); with --project also a
 // Fenestra project with one façade per wall, its raster PNG beside the project.
+// --mesh may be a city model (CityGML, CityJSON): the selected buildings (--building ID,…|all,
+// default all) form the coarse model, and only the points within 2 m of their footprint are used.
 
 #include "algo/lidar/facade_grid_document.h"
 #include "algo/lidar/lidar_pipeline.h"
 #include "algo/lidar/plane_segmentation.h"
 #include "cli/cli_command.h"
+#include "cli/coarse_input.h"
+#include "io/city_model_io.h"
 #include "io/mesh_io.h"
 #include "io/point_cloud_io.h"
 #include "model/atomic_file.h"
@@ -33,7 +37,7 @@ namespace {
 // Numbers are taken as text and checked here, so a bad value gives one line naming the flag (and the
 // documented exit code of InvalidArgumentError) instead of CLI11's two-line usage error.
 struct Options {
-    std::string scan, mesh, json, project;
+    std::string scan, mesh, building, json, project;
     std::string segmentation = lidar::toString(lidar::PlaneSegmentationParams{}.method);
     std::string walls = "1", h = "2.0", w = "0.3", alpha = "0";
     bool ground = false, top = false, noReplicate = false;
@@ -56,9 +60,20 @@ int run(const Options& o) {
     const double walls = number("--walls", o.walls, false);
     if (walls != std::floor(walls) || walls > 16) throw InvalidArgumentError("--walls " + o.walls + ": expected a whole number from 1 to 16");
     const double h = number("--h", o.h, false), w = number("--w", o.w, false), alpha = number("--alpha", o.alpha, true);
-    const PointCloud cloud = readPointCloud(o.scan);
+    if (!o.building.empty() && o.mesh.empty()) throw InvalidArgumentError("--building " + o.building + ": needs --mesh with a city model");
+    const CoarseInput input = o.mesh.empty() ? CoarseInput{} : readCoarseInput(o.mesh, o.building);
+    PointCloud cloud = readPointCloud(o.scan);
     std::optional<Mesh> mesh;
-    if (!o.mesh.empty()) mesh = mergeCoplanarFaces(readMesh(o.mesh));
+    if (input.model) {
+        try {
+            mesh = mergeCoplanarFaces(cityObjectsMesh(*input.model, input.buildings));
+        } catch (const InvalidArgumentError& e) {
+            throw InvalidArgumentError(o.mesh + ": " + e.what());
+        }
+        cloud = cropToFootprint(cloud, *mesh, 2.0);
+    } else if (!o.mesh.empty()) {
+        mesh = mergeCoplanarFaces(readMesh(o.mesh));
+    }
     lidar::PipelineParams p;
     p.mapping.walls = static_cast<int>(walls);
     try {
@@ -103,7 +118,8 @@ int run(const Options& o) {
 RunFunction setup(CLI::App& sub) {
     auto o = std::make_shared<Options>();
     sub.add_option("--scan", o->scan, "Point cloud (PLY, XYZ/TXT, LAS, PCD)")->required();
-    sub.add_option("--mesh", o->mesh, "Coarse model (OBJ, OFF, PLY, CityGML, CityJSON); default: a box fitted to the scan");
+    sub.add_option("--mesh", o->mesh, "Coarse model (OBJ, OFF, PLY) or city model (CityGML, CityJSON, CityJSONSeq); default: a box fitted to the scan");
+    sub.add_option("--building", o->building, "City model buildings: comma-separated ids, or all (default)");
     sub.add_option("--walls", o->walls, "Number of walls (largest vertical segments) to map, 1-16 (default 1)");
     sub.add_option("--h", o->h, "Horizontal splitting window h, metres (Eq. 1; default 2.0)");
     sub.add_option("--w", o->w, "Vertical splitting window w, metres (Eq. 2; default 0.3)");
