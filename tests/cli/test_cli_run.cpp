@@ -5,6 +5,7 @@
 #include "model/atomic_file.h"
 #include "model/project_file.h"
 
+#include "common/oracles.h"
 #include "common/temp_dir.h"
 
 #include <gtest/gtest.h>
@@ -48,17 +49,6 @@ top = sorted(set(v for r in rows[:h // 2] for v in r)); bottom = sorted(set(v fo
 print('%dx%d rows 0-%d:{%s} rows %d-%d:{%s}' % (w, h, h // 2 - 1, ','.join(map(str, top)), h // 2, h - 1, ','.join(map(str, bottom))))
 )";
 
-CliResult runShell(const std::string& command) {
-    CliResult r;
-    FILE* p = ::popen((command + " 2>&1").c_str(), "r");
-    if (!p) return r;
-    std::array<char, 4096> buf{};
-    std::size_t n = 0;
-    while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-    const int status = ::pclose(p);
-    r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
-}
 
 }  // namespace
 
@@ -107,9 +97,9 @@ TEST(CliRun, ScriptBuildsAndSavesAProjectThatExports) {
     // The label map, decoded by python's zlib (not Fenestra's image code): 1024 x 768, class 0
     // (unset) in the upper 384 rows, 1 (wall) below.
     writeFileAtomically(d.file("rows.py"), kPngRowClasses);
-    const CliResult png = runShell("python3 '" + d.file("rows.py") + "' '" + d.file("l.png") + "'");
+    const OracleResult png = runOracle("python3 '" + d.file("rows.py") + "' '" + d.file("l.png") + "'");
     ASSERT_EQ(png.exitCode, 0) << png.output;
-    EXPECT_EQ(png.lastLine(), "1024x768 rows 0-383:{0} rows 384-767:{1}");
+    EXPECT_EQ(png.output, "1024x768 rows 0-383:{0} rows 384-767:{1}\n");
 }
 
 TEST(CliRun, AFailingLineNamesTheScriptAndLineAndSavesNothing) {
