@@ -2,8 +2,10 @@
 // truth is known) given as a two-building CityJSON tile with ids, attributes and a CRS; enhance
 // --building picks one and writes CityJSON 2.0. The output is read back here with nlohmann::json
 // alone (an independent decoder, not our reader): every truth window of the scanned wall is exactly
-// one Window surface of the LoD3 solid at the true position and size, nothing else is an opening, the LoD2 and the other building are kept as they were, and ajv
-// validates the file against the official CityJSON 2.0 schema when installed.
+// one Window surface of the LoD3 solid at the true position and size, nothing else is an opening,
+// the LoD2 and the other building are kept as they were, and ajv validates the file against the
+// official CityJSON 2.0 schema when installed. The same run written as CityGML 2.0 and .glb has its
+// 12 bldg:Window openings and passes xmllint / the Khronos glTF-Validator.
 
 #include "cli/cli_runner.h"
 #include "common/oracles.h"
@@ -13,6 +15,8 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdlib>
+#include <iterator>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -244,6 +248,34 @@ TEST(CliEnhanceCity, SyntheticBuildingAsCityJsonGetsExactlyItsWindowsAsWindowSur
     EXPECT_EQ(bad.exitCode, 2) << bad.output;
     EXPECT_NE(bad.lastLine().find("NL.TEST.0099"), std::string::npos) << bad.output;
     EXPECT_FALSE(std::filesystem::exists(d.file("bad.city.json")));
+
+    // The same enhance as CityGML 2.0 and glTF 2.0: twelve bldg:Window openings, both buildings, and
+    // valid by xmllint against the CityGML 2.0 XSDs / by the Khronos glTF-Validator when present.
+    const auto gml = runCli(base + " --building NL.TEST.0001 --out " + d.file("out.gml"));
+    ASSERT_EQ(gml.exitCode, 0) << gml.output;
+    std::ifstream gmlIn(d.file("out.gml"));
+    const std::string text((std::istreambuf_iterator<char>(gmlIn)), std::istreambuf_iterator<char>());
+    const auto occurrences = [&](const std::string& what) {
+        std::size_t n = 0;
+        for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+        return n;
+    };
+    EXPECT_EQ(occurrences("<bldg:Window ") + occurrences("<bldg:Window>"), 12u);
+    EXPECT_EQ(occurrences("<bldg:Door ") + occurrences("<bldg:Door>"), 0u);
+    EXPECT_EQ(occurrences("<bldg:lod3Solid"), 1u);
+    EXPECT_GE(occurrences("NL.TEST.0002"), 1u);
+    const auto xsd = std::filesystem::path(FENESTRA_SHARED_DATA) / "schemas" / "citygml-2.0" / "CityGML-2.0-all.xsd";
+    if (std::filesystem::exists(xsd) && std::system("xmllint --version > /dev/null 2>&1") == 0) {
+        const auto x = fenestra::test::runOracle("xmllint --noout --nonet --schema '" + xsd.string() + "' '" + d.file("out.gml") + "'");
+        EXPECT_EQ(x.exitCode, 0) << x.output;
+    }
+    const auto glb = runCli(base + " --building NL.TEST.0001 --out " + d.file("out.glb"));
+    ASSERT_EQ(glb.exitCode, 0) << glb.output;
+    if (std::filesystem::exists(fenestra::test::oracleModules() / "gltf-validator")) {
+        const auto g = fenestra::test::runOracle("node '" + (std::filesystem::path(FENESTRA_SOURCE_DIR) / "tests" / "oracles" / "gltf_validate.js").string() +
+                                                 "' '" + d.file("out.glb") + "'");
+        EXPECT_EQ(g.exitCode, 0) << g.output;
+    }
 
     const auto schema = std::filesystem::path(FENESTRA_SHARED_DATA) / "schemas" / "cityjson-2.0" / "cityjson.min.schema.json";
     if (!std::filesystem::exists(schema)) GTEST_SKIP() << "no CityJSON schema in ../shared/data";
