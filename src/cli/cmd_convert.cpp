@@ -1,8 +1,10 @@
-// fenestra-cli convert IN OUT: point clouds to point formats, meshes to mesh formats, by extension.
+// fenestra-cli convert IN OUT: point clouds to point formats, meshes to mesh formats, city models
+// to city-model formats (CityGML 2.0, CityJSON 2.0, CityJSONSeq, glTF binary), by extension.
 // --crop x0,y0,z0,x1,y1,z1 keeps the points inside a box (world coordinates, faces included); on a
 // COPC file only the octree nodes that meet the box are read, and --depth D stops at level D.
 
 #include "cli/cli_command.h"
+#include "io/city_model_io.h"
 #include "io/file_format.h"
 #include "io/laz/copc.h"
 #include "io/mesh_io.h"
@@ -21,6 +23,7 @@ namespace {
 
 struct ConvertOptions {
     std::string in, out;
+    std::vector<std::string> buildings;  // city models: the selection (empty = everything)
     bool mergeCoplanar = false;
     double angle = 1.0, distance = 1e-3;
     std::string crop;  // "x0,y0,z0,x1,y1,z1", empty: no crop
@@ -69,7 +72,26 @@ PointCloud cropCloud(const PointCloud& c, const laz::CopcBox& box) {
     return out;
 }
 
+/// City model to city model (CityGML, CityJSON, CityJSONSeq in; those and glTF out): every
+/// object, id, attribute and semantic surface is kept; a selection keeps the chosen buildings with
+/// their parts and installations.
+int convertCityModel(const ConvertOptions& o) {
+    if (o.mergeCoplanar) throw InvalidArgumentError(o.in + ": --merge-coplanar applies to mesh outputs (.obj .off .ply) only");
+    CityModel model = readCityModel(o.in);
+    if (!o.buildings.empty()) model = model.subset(model.selectBuildings(o.buildings));
+    std::vector<std::string> notes = model.notes;
+    writeCityModel(model, o.out, &notes);
+    std::size_t geometries = 0;
+    for (const auto& c : model.objects) geometries += c.geometries.size();
+    std::cout << "wrote " << o.out << ": " << model.buildingIds().size() << " buildings, " << model.objects.size() << " city objects, "
+              << geometries << " geometries\n";
+    for (const auto& n : notes) std::cout << "note: " << n << "\n";
+    return 0;
+}
+
 int runConvert(const ConvertOptions& o) {
+    if (isCityModelFile(o.in) && isCityModelOutput(o.out)) return convertCityModel(o);
+    if (!o.buildings.empty()) throw InvalidArgumentError("--building applies to city model files (.gml .xml .json .city.json .jsonl) only");
     const FileKind kind = detectFileKind(o.in);
     const std::string outExt = lowerExtension(o.out);
     const bool outPoints = outExt == "ply" || outExt == "xyz" || outExt == "txt" || outExt == "laz";
@@ -107,7 +129,8 @@ int runConvert(const ConvertOptions& o) {
     } else if (kind == FileKind::Mesh) {
         if (!o.crop.empty() || o.depthGiven) throw InvalidArgumentError(o.in + ": --crop and --depth apply to point clouds only");
         if (!outMesh)
-            throw InvalidArgumentError(o.out + ": cannot write a mesh as '." + outExt + "' (mesh outputs: .obj .off .ply)");
+            throw InvalidArgumentError(o.out + ": cannot write a mesh as '." + outExt +
+                                       "' (mesh outputs: .obj .off .ply; city model inputs also .city.json .jsonl .gml .glb)");
         Mesh m = readMesh(o.in);
         if (o.mergeCoplanar) m = mergeCoplanarFaces(m, o.angle, o.distance);
         writeMesh(o.out, m);
@@ -121,7 +144,9 @@ int runConvert(const ConvertOptions& o) {
 RunFunction setupConvert(CLI::App& sub) {
     auto o = std::make_shared<ConvertOptions>();
     sub.add_option("in", o->in, "Input point cloud or mesh")->required();
-    sub.add_option("out", o->out, "Output file (.ply .xyz .txt .laz for clouds; .obj .off .ply for meshes)")->required();
+    sub.add_option("out", o->out, "Output file (.ply .xyz .txt .laz for clouds; .obj .off .ply for meshes; .city.json .jsonl .gml .glb for city models)")
+        ->required();
+    sub.add_option("--building", o->buildings, "City models: convert only these buildings (ids, repeatable; 'all')");
     sub.add_flag("--merge-coplanar", o->mergeCoplanar, "Merge edge-connected coplanar mesh faces into polygons");
     sub.add_option("--angle", o->angle, "Coplanarity angle tolerance in degrees (with --merge-coplanar)")->capture_default_str();
     sub.add_option("--distance", o->distance, "Coplanarity distance tolerance in metres (with --merge-coplanar)")->capture_default_str();

@@ -13,7 +13,7 @@ target_link_libraries(fenestra_libcitygml INTERFACE ${FENESTRA_CITYGML_LIBRARY})
 target_include_directories(fenestra_libcitygml SYSTEM INTERFACE ${FENESTRA_CITYGML_INCLUDE_DIR})
 # Everything that needs libcitygml is built into the module below (citygml_io.h); fenestra_io
 # itself never links it, so no process maps libcitygml until it reads a CityGML file.
-set(FENESTRA_CITYGML_MODULE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/citygml_io.cpp)
+set(FENESTRA_CITYGML_MODULE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/citygml_io.cpp ${CMAKE_CURRENT_SOURCE_DIR}/citygml_model.cpp)
 file(GLOB_RECURSE IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM IO_SOURCES ${FENESTRA_CITYGML_MODULE_SOURCES})
 add_library(fenestra_io STATIC ${IO_SOURCES})
@@ -29,6 +29,10 @@ set(FENESTRA_MODULE_DIR ${CMAKE_BINARY_DIR}/modules)
 set_target_properties(fenestra_io fenestra_model PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_library(fenestra_citygml MODULE ${FENESTRA_CITYGML_MODULE_SOURCES})
 target_link_libraries(fenestra_citygml PRIVATE fenestra_io fenestra_model fenestra_libcitygml)
+# libxml2's streaming reader checks a CityGML file is well-formed before libcitygml parses it
+# (citygml_model.cpp: libcitygml leaks what it built when xerces gives up on malformed XML).
+find_package(LibXml2 REQUIRED)
+target_link_libraries(fenestra_citygml PRIVATE LibXml2::LibXml2)
 target_link_options(fenestra_citygml PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
 set_target_properties(fenestra_citygml PROPERTIES
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON

@@ -1,6 +1,7 @@
 #include "io/city_model_io.h"
 
 #include "io/city_formats.h"
+#include "io/citygml_io.h"
 #include "io/formats.h"
 #include "io/file_format.h"
 #include "io/io_detail.h"
@@ -62,7 +63,7 @@ CityModel readCityModel(const std::string& path) {
     const std::string ext = lowerExtension(path);
     CityModel model;
     if (ext == "gml" || ext == "xml")
-        throw UnsupportedError(path, "reading CityGML as a city model arrives with the CityGML module (readMesh reads it as one mesh)");
+        model = cityGmlModule(path).readModel(path);  // libcitygml is loaded only now
     else if (ext == "json" || ext == "city.json")
         model = io_detail::readCityJsonModel(path);
     else if (ext == "jsonl")
@@ -78,14 +79,14 @@ CityModel readCityModel(const std::string& path) {
     return model;
 }
 
-void writeCityModel(const CityModel& model, const std::string& path) {
+void writeCityModel(const CityModel& model, const std::string& path, std::vector<std::string>* notes) {
     const std::string ext = lowerExtension(path);
     if (ext == "json" || ext == "city.json")
         io_detail::writeCityJsonModel(model, path);
     else if (ext == "jsonl")
         io_detail::writeCityJsonSeqModel(model, path);
     else if (ext == "gml" || ext == "xml")
-        io_detail::writeCityGmlModel(model, path);
+        io_detail::writeCityGmlModel(model, path, notes);
     else if (ext == "glb")
         io_detail::writeGlbModel(model, path);
     else

@@ -37,8 +37,10 @@ bool isCityModelOutput(const std::string& path);
 /// Reads a whole model. Throws as described above.
 CityModel readCityModel(const std::string& path);
 
-/// Writes `model` in the format of `path`'s extension. Throws as described above.
-void writeCityModel(const CityModel& model, const std::string& path);
+/// Writes `model` in the format of `path`'s extension. `notes`, when given, receives what the
+/// format could not hold (CityGML: LoD0, non-building objects, a second geometry of one LoD, ids
+/// that had to change). Throws as described above.
+void writeCityModel(const CityModel& model, const std::string& path, std::vector<std::string>* notes = nullptr);
 
 /// The geometry of object `id` and its descendants (BuildingParts, installations) as one Mesh in
 /// the convention of io/mesh_io.h: each object's highest LoD (or `lod` when >= 0: geometries of

@@ -3,6 +3,7 @@
 // time (see src/io/CMakeLists.txt), so nothing GL leaks into Fenestra's build.
 
 #include "io/citygml_io.h"
+#include "io/city_formats.h"
 #include "io/formats.h"
 #include "io/io_detail.h"
 
@@ -130,6 +131,7 @@ Mesh readCityGmlMesh(const std::string& path, MeshFileInfo& info) {
             if (e != std::string_view::npos && e - s < 200) srsInText = std::string(file.view().substr(s + 9, e - s - 9));
         }
     }
+    checkWellFormedXml(path);  // libcitygml leaks its partial model on malformed XML (city_formats.h)
     citygml::ParserParams params;
     params.tesselate = false;  // holes are bridged below; libcitygml's tesselator needs GLU
     params.keepVertices = true;
@@ -235,6 +237,7 @@ extern "C" __attribute__((visibility("default"))) const fenestra::CityGmlModule*
         t.abi = fenestra::kCityGmlModuleAbi;
         t.size = sizeof(fenestra::CityGmlModule);
         t.readMesh = &fenestra::io_detail::readCityGmlMesh;
+        t.readModel = &fenestra::io_detail::readCityGmlModel;
         return t;
     }();
     return &table;

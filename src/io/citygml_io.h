@@ -21,6 +21,7 @@
 // and the host share libstdc++, and type_info compares by name across shared objects.
 
 #include "io/mesh_io.h"
+#include "model/city_model.h"
 
 #include <cstdint>
 #include <string>
@@ -37,9 +38,13 @@ struct CityGmlModule {
     /// Reads a CityGML 1.0/2.0 file as one mesh in the convention of io/mesh_io.h (readMesh calls
     /// this for .gml/.xml). Throws IoError, ParseError, UnsupportedError as readMesh documents.
     Mesh (*readMesh)(const std::string& path, MeshFileInfo& info) = nullptr;
+
+    /// Reads a CityGML 1.0/2.0 file as a whole city model (io/city_model_io.h: readCityModel calls
+    /// this for .gml/.xml), geometries in world coordinates. Throws as readCityModel documents.
+    CityModel (*readModel)(const std::string& path) = nullptr;
 };
 
-inline constexpr std::uint32_t kCityGmlModuleAbi = 1;
+inline constexpr std::uint32_t kCityGmlModuleAbi = 2;
 
 /// The loaded module's table: dlopen on the first call (thread-safe), kept open for the life of the
 /// process. Throws UnsupportedError naming `path` (the file the caller is about to read) when the

@@ -87,7 +87,7 @@ const std::vector<std::string>& typedBuildingAttributes() {
 struct Writer {
     std::string out;
     Ids ids;
-    std::size_t droppedNull = 0, lod1Semantics = 0, lod0 = 0;
+    std::size_t droppedNull = 0, lod1Semantics = 0, lod0 = 0, sameLodDropped = 0;
     const CityModel& model;
 
     explicit Writer(const CityModel& m) : model(m) {}
@@ -145,7 +145,10 @@ struct Writer {
     Named name(const CityObject& o, const CityGeometry& in, std::size_t gi) {
         Named n{&in, static_cast<int>(std::floor(in.lodValue() + 1e-9)), {}, {}, false};
         n.lod = std::clamp(n.lod, 0, 4);
-        const std::string base = o.id + "_lod" + std::to_string(n.lod) + (gi ? "_g" + std::to_string(gi) : std::string());
+        std::string lodText = lodString(in.lodValue());
+        std::replace(lodText.begin(), lodText.end(), '.', '_');
+        const std::string base = o.id + "_lod" + lodText;  // Ids::make keeps it unique
+        (void)gi;
         for (std::size_t f = 0; f < in.mesh.faces.size(); ++f)
             n.polygonIds.push_back(ids.make(!in.faceIds.empty() && !in.faceIds[f].empty() ? in.faceIds[f] : base + "_p" + std::to_string(f)));
         for (std::size_t s = 0; s < in.surfaces.size(); ++s)
@@ -214,10 +217,21 @@ struct Writer {
         out += "</gml:MultiSurface></bldg:" + lod + "MultiSurface>\n";
     }
 
+    /// gml:name / gml:description (kept by libcitygml as attributes of those names) come first in
+    /// every feature; `done` lists what was written that way.
+    void gmlProperties(const json& attributes) {
+        if (!attributes.is_object()) return;
+        for (const char* k : {"gml:description", "gml:name"})
+            if (attributes.contains(k) && !attributes[k].is_null())
+                out += std::string("<") + k + ">" + escape(text(attributes[k])) + "</" + k + ">\n";
+    }
+    static bool isGmlProperty(const std::string& k) { return k == "gml:name" || k == "gml:description"; }
+
     void surfaceAttributes(const SemanticSurface& s) {
         if (!s.attributes.is_object()) return;
+        gmlProperties(s.attributes);
         for (const auto& [k, v] : s.attributes.items())
-            if (k != "id") genericAttribute(k, v);
+            if (k != "id" && !isGmlProperty(k)) genericAttribute(k, v);
     }
 
     void boundedBy(const Named& n) {
@@ -282,9 +296,10 @@ struct Writer {
     void building(const CityObject& o, const std::string& element, std::set<std::string>& written) {
         written.insert(o.id);
         out += "<bldg:" + element + " gml:id=\"" + escape(ids.make(o.id)) + "\">\n";
+        gmlProperties(o.attributes);
         const auto& typed = typedBuildingAttributes();
         for (const auto& [k, v] : o.attributes.items())
-            if (std::find(typed.begin(), typed.end(), k) == typed.end()) genericAttribute(k, v);
+            if (std::find(typed.begin(), typed.end(), k) == typed.end() && !isGmlProperty(k)) genericAttribute(k, v);
         for (const auto& k : typed) {
             if (!o.attributes.contains(k) || o.attributes[k].is_null()) continue;
             const json& v = o.attributes[k];
@@ -312,7 +327,17 @@ struct Writer {
             }
             named.push_back(name(o, o.geometries[gi], gi));
         }
-        std::sort(named.begin(), named.end(), [](const Named& a, const Named& b) { return a.lod < b.lod; });
+        // CityGML has one lodNSolid/lodNMultiSurface per LoD: of CityJSON's LoD 1.2 and 1.3 the
+        // finer is written.
+        std::stable_sort(named.begin(), named.end(), [](const Named& a, const Named& b) {
+            return a.lod != b.lod ? a.lod < b.lod : a.g->lodValue() > b.g->lodValue();
+        });
+        named.erase(std::unique(named.begin(), named.end(), [&](const Named& a, const Named& b) {
+                        const bool same = a.lod == b.lod;
+                        if (same) ++sameLodDropped;
+                        return same;
+                    }),
+                    named.end());
         for (const auto& n : named)
             if (n.lod <= 2) geometryProperty(n, "bldg");
         for (const auto& c : o.children) {
@@ -339,7 +364,9 @@ struct Writer {
     void installation(const CityObject& o, std::set<std::string>& written) {
         written.insert(o.id);
         out += "<bldg:BuildingInstallation gml:id=\"" + escape(ids.make(o.id)) + "\">\n";
-        for (const auto& [k, v] : o.attributes.items()) genericAttribute(k, v);
+        gmlProperties(o.attributes);
+        for (const auto& [k, v] : o.attributes.items())
+            if (!isGmlProperty(k)) genericAttribute(k, v);
         // BuildingInstallation: lod2Geometry/lod3Geometry (any GML geometry), boundedBy at LoD2+.
         std::vector<Named> named;
         for (std::size_t gi = 0; gi < o.geometries.size(); ++gi) {
@@ -369,7 +396,7 @@ struct Writer {
 
 }  // namespace
 
-void writeCityGmlModel(const CityModel& model, const std::string& path) {
+void writeCityGmlModel(const CityModel& model, const std::string& path, std::vector<std::string>* notes) {
     Writer w(model);
     std::string srs = model.crs;
     if (srs.rfind("http", 0) == 0 || srs.rfind("EPSG:", 0) == 0) {
@@ -414,8 +441,18 @@ void writeCityGmlModel(const CityModel& model, const std::string& path) {
         }
     }
     out += "</core:CityModel>\n";
-    (void)skipped;
     writeFileAtomically(path, out);
+    if (notes) {
+        auto note = [&](std::size_t n, const std::string& what) {
+            if (n) notes->push_back(std::to_string(n) + " " + what);
+        };
+        note(skipped, "city objects that are not buildings not written (CityGML writer: buildings only)");
+        note(w.lod0, "LoD0 geometries not written (CityGML 2.0 buildings have none)");
+        note(w.sameLodDropped, "geometries dropped where an object has several of one LoD (the finest kept, e.g. 1.3 of 1.2/1.3)");
+        note(w.lod1Semantics, "LoD1 geometries written without semantics (CityGML 2.0 has no LoD1 thematic surfaces)");
+        note(w.droppedNull, "null attributes not written");
+        note(w.ids.changed(), "ids changed to be valid gml:ids (xs:ID)");
+    }
 }
 
 }  // namespace fenestra::io_detail

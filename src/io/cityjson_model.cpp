@@ -12,7 +12,9 @@
 
 #include <cinttypes>
 #include <cstdio>
+#include <cmath>
 #include <map>
+#include <tuple>
 #include <set>
 #include <sstream>
 #include <unordered_map>
@@ -35,7 +37,7 @@ bool isMultiSolidType(const std::string& t) { return t == "MultiSolid" || t == "
 
 struct Reader {
     const std::string& path;
-    std::size_t skippedGeometries = 0, materials = 0, textures = 0;
+    std::size_t skippedGeometries = 0, materials = 0, textures = 0, degenerateRings = 0;
 
     [[noreturn]] void fail(const std::string& where, const std::string& what) const { throw ParseError(path, "", where + ": " + what); }
 
@@ -63,8 +65,9 @@ struct Reader {
                     if (!sj.is_object()) fail(where, "a semantic surface must be an object");
                     ss.type = sj.value("type", std::string());
                     if (sj.contains("parent") && sj["parent"].is_number_integer()) ss.parent = sj["parent"].get<int>();
+                    if (sj.contains("id") && sj["id"].is_string()) ss.id = sj["id"].get<std::string>();  // as our writer keeps gml:ids
                     for (const auto& [k, v] : sj.items())
-                        if (k != "type" && k != "parent" && k != "children") ss.attributes[k] = v;
+                        if (k != "type" && k != "parent" && k != "children" && !(k == "id" && v.is_string())) ss.attributes[k] = v;
                     out.surfaces.push_back(std::move(ss));
                 }
                 for (auto& ss : out.surfaces)
@@ -73,35 +76,37 @@ struct Reader {
         }
         if (g.contains("material")) ++materials;
         if (g.contains("texture")) ++textures;
-        std::vector<std::uint32_t> remap(vertices.size(), UINT32_MAX);
+        // Vertices are shared by position, not by index: files that repeat a coordinate under two
+        // indices (CityJSONSeq features, unmerged exports) give the same geometry as merged ones.
+        std::map<std::tuple<double, double, double>, std::uint32_t> byPosition;
         auto ring = [&](const json& r, const std::string& w) {
             if (!r.is_array()) fail(w, "a ring must be an array of vertex indices");
             std::vector<std::uint32_t> ids;
             for (const auto& idx : r) {
                 if (!idx.is_number_integer() || idx.get<long long>() < 0 || idx.get<unsigned long long>() >= vertices.size())
                     fail(w, "vertex index " + idx.dump() + " is out of range (" + std::to_string(vertices.size()) + " vertices)");
-                const auto v = idx.get<std::size_t>();
-                if (remap[v] == UINT32_MAX) {
-                    remap[v] = static_cast<std::uint32_t>(out.mesh.vertices.size());
-                    out.mesh.vertices.push_back(vertices[v]);
-                }
-                ids.push_back(remap[v]);
+                const glm::dvec3& p = vertices[idx.get<std::size_t>()];
+                const auto [it, fresh] = byPosition.emplace(std::make_tuple(p.x, p.y, p.z), static_cast<std::uint32_t>(out.mesh.vertices.size()));
+                if (fresh) out.mesh.vertices.push_back(p);
+                if (ids.empty() || ids.back() != it->second) ids.push_back(it->second);  // repeated points add nothing
             }
-            if (ids.size() >= 2 && ids.front() == ids.back()) ids.pop_back();
+            while (ids.size() >= 2 && ids.front() == ids.back()) ids.pop_back();
             return ids;
         };
-        std::size_t degenerate = 0;
         auto surface = [&](const json& s, const json* value, std::uint32_t shell, std::uint32_t solid, const std::string& w) {
             if (!s.is_array() || s.empty()) fail(w, "a surface must be a non-empty array of rings");
-            auto outer = ring(s[0], w + "[0]");
+            auto outer = ring(s[0], w);
             if (outer.size() < 3) {
-                ++degenerate;
+                ++degenerateRings;
                 return;
             }
             std::vector<std::vector<std::uint32_t>> holes;
             for (std::size_t r = 1; r < s.size(); ++r) {
                 auto h = ring(s[r], w + "[" + std::to_string(r) + "]");
-                if (h.size() >= 3) holes.push_back(std::move(h));
+                if (h.size() >= 3)
+                    holes.push_back(std::move(h));
+                else
+                    ++degenerateRings;
             }
             int sem = -1;
             if (value && value->is_number_integer()) {
@@ -152,7 +157,6 @@ struct Reader {
         bool anySem = false;
         for (auto s : out.faceSurface) anySem = anySem || s >= 0;
         if (!anySem && out.surfaces.empty()) out.faceSurface.clear();
-        (void)degenerate;
         return out;
     }
 
@@ -261,6 +265,8 @@ void readHeader(const json& doc, CityModel& model, const std::string& path) {
 void addReaderNotes(const Reader& r, CityModel& model) {
     if (r.skippedGeometries)
         model.notes.push_back(std::to_string(r.skippedGeometries) + " geometries of other types (points, lines, instances) skipped");
+    if (r.degenerateRings)
+        model.notes.push_back(std::to_string(r.degenerateRings) + " degenerate rings (fewer than 3 distinct vertices) dropped");
     if (r.materials || r.textures)
         model.notes.push_back(std::to_string(r.materials + r.textures) + " geometry material/texture references dropped");
 }
@@ -467,8 +473,17 @@ CityJsonTransform chooseTransform(const CityModel& model) {
         for (const auto& g : o.geometries)
             for (std::size_t v = 0; v < g.mesh.vertices.size(); ++v) lo = glm::min(lo, g.mesh.world(static_cast<std::uint32_t>(v)));
     CityJsonTransform t;
-    t.scale = glm::dvec3(0.001);
     t.translate = isFinite(lo) ? glm::floor(lo) : glm::dvec3(0.0);
+    // Millimetres, CityJSON's usual precision; a model with finer coordinates (CityGML files
+    // often carry them) gets 0.01 mm, so a round trip does not move its vertices.
+    bool onMillimetres = true;
+    for (const auto& o : model.objects)
+        for (const auto& g : o.geometries)
+            for (std::size_t v = 0; v < g.mesh.vertices.size() && onMillimetres; ++v) {
+                const glm::dvec3 d = (g.mesh.world(static_cast<std::uint32_t>(v)) - t.translate) * 1000.0;
+                onMillimetres = glm::length(d - glm::round(d)) < 1e-4;
+            }
+    t.scale = glm::dvec3(onMillimetres ? 0.001 : 0.00001);
     return t;
 }
 
@@ -503,7 +518,13 @@ void recomputeExtent(json& target, const json& vertices, const CityJsonTransform
             const double w = v[static_cast<std::size_t>(k)].get<double>() * t.scale[k] + t.translate[k];
             lo[k] = std::min(lo[k], w), hi[k] = std::max(hi[k], w);
         }
-    target["geographicalExtent"] = json::array({lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]});
+    // At the quantisation's precision, so 446948.339 is written as such and not 446948.33900000004.
+    auto round = [&](double v, int k) {
+        const double digits = std::pow(10.0, std::ceil(-std::log10(t.scale[k])));
+        return std::round(v * digits) / digits;
+    };
+    target["geographicalExtent"] =
+        json::array({round(lo[0], 0), round(lo[1], 1), round(lo[2], 2), round(hi[0], 0), round(hi[1], 1), round(hi[2], 2)});
 }
 
 json headerJson(const CityModel& model, const CityJsonTransform& t) {

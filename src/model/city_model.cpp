@@ -221,7 +221,17 @@ void assignSemanticSurfaces(CityGeometry& g) {
     g.surfaces.clear();
     g.faceSurface.assign(n, -1);
     if (m.faceLabels.size() != n) return;
-    const auto comp = edgeComponents(m, [&](std::size_t a, std::size_t b) { return m.faceLabels[a] == m.faceLabels[b]; });
+    // One surface per planar region: faces join across an edge when their labels are equal and
+    // their normals within 10 degrees (a wall cut into strips around its openings is one
+    // WallSurface; each reveal and each side wall is its own).
+    std::vector<glm::dvec3> normal(n);
+    for (std::size_t f = 0; f < n; ++f) {
+        const glm::dvec3 nn = newellSum(m, m.faces[f]);
+        normal[f] = glm::length(nn) > 0 ? glm::normalize(nn) : nn;
+    }
+    const double cosJoin = std::cos(glm::radians(10.0));
+    const auto comp = edgeComponents(
+        m, [&](std::size_t a, std::size_t b) { return m.faceLabels[a] == m.faceLabels[b] && glm::dot(normal[a], normal[b]) >= cosJoin; });
     std::map<std::size_t, int> surfaceOfComp;
     for (std::size_t f = 0; f < n; ++f) {
         if (m.faceLabels[f].empty()) continue;

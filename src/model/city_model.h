@@ -128,7 +128,7 @@ int crsEpsgCode(const std::string& crs);
 bool isOpeningClass(const std::string& semanticClass);
 
 /// Builds `surfaces` and `faceSurface` of `g` from its mesh's faceLabels (replacing any there):
-/// edge-connected faces with the same label form one surface; each Window/Door surface gets as
+/// edge-connected faces with the same label and normals within 10 degrees form one surface; each Window/Door surface gets as
 /// parent the wall/roof surface it opens, found as the non-opening surface nearest to the
 /// opening's centroid along the opening's normal whose faces are parallel to it (within 10°) and
 /// contain the centroid's projection (the reveal depth of a sculpted opening is the distance).
