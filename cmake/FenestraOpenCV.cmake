@@ -1,7 +1,9 @@
 # Debian splits OpenCV into per-module -dev packages; only the meta package libopencv-dev (which
-# pulls in VTK, Qt and ~1 GB more) ships OpenCVConfig.cmake. We need four modules, so we install
-# just those packages and define the imported targets here: opencv::core, ::imgproc, ::imgcodecs,
-# ::calib3d, and OpenCV_LIBS listing them.
+# pulls in VTK, Qt and ~1 GB more) ships OpenCVConfig.cmake. We need two modules, so we install
+# just those packages and define the imported targets here: opencv::core, ::imgproc, and
+# OpenCV_LIBS listing them. Not imgcodecs: it links GDAL and a dozen codecs, ~70 ms at every
+# process start (images are read by io/image_io.h with libpng/libjpeg); not calib3d: the
+# homography of rectify is imgproc's getPerspectiveTransform.
 find_path(FENESTRA_OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
 set(OpenCV_INCLUDE_DIRS ${FENESTRA_OPENCV_INCLUDE_DIR})
 # cvconfig.h lives in the multiarch include directory on Debian.
@@ -11,7 +13,7 @@ if(FENESTRA_OPENCV_ARCH_INCLUDE_DIR)
   list(APPEND OpenCV_INCLUDE_DIRS ${FENESTRA_OPENCV_ARCH_INCLUDE_DIR})
 endif()
 set(OpenCV_LIBS)
-foreach(module core imgproc imgcodecs calib3d)
+foreach(module core imgproc)
   find_library(FENESTRA_OPENCV_${module}_LIBRARY NAMES opencv_${module} REQUIRED)
   add_library(opencv::${module} SHARED IMPORTED)
   set_target_properties(opencv::${module} PROPERTIES

@@ -1,5 +1,6 @@
 #include "algo/image_cache.h"
 
+#include "io/image_io.h"
 #include "model/error.h"
 
 namespace fenestra {

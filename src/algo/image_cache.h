@@ -1,7 +1,7 @@
 #pragma once
 // Decoded façade images, loaded once per path and reloaded when the file changes on disk.
 
-#include "algo/image.h"
+#include "model/image.h"
 
 #include <filesystem>
 #include <map>

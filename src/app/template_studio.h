@@ -24,7 +24,7 @@
 // which only see copies.
 
 #include "app/background_task.h"
-#include "algo/image.h"
+#include "model/image.h"
 #include "app/template_editor.h"
 #include "model/actions/action_registry.h"
 

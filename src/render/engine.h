@@ -15,7 +15,8 @@
 // Errors: creation failures (no display, shader compile/link errors, incomplete framebuffer)
 // throw fenestra::InvalidStateError with the GL/GLFW message.
 
-#include "algo/image.h"
+#include "model/geometry.h"
+#include "model/image.h"
 
 #include <glm/glm.hpp>
 

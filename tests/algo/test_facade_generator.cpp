@@ -1,7 +1,7 @@
 // The procedural façade generator: truth consistent with the pixels, determinism, bundled sample.
 #include "algo/photo/facade_generator.h"
 
-#include "algo/image.h"
+#include "io/image_io.h"
 #include "model/atomic_file.h"
 #include "model/error.h"
 

@@ -3,7 +3,7 @@
 // tests/baselines/NAME.png within a tolerance. A missing baseline is WRITTEN there and the test
 // FAILS, so a person looks at the image before committing it. A mismatch writes NAME.actual.png
 // into the working directory for inspection.
-#include "algo/image.h"
+#include "io/image_io.h"
 
 #include <gtest/gtest.h>
 

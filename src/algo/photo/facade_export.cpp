@@ -1,6 +1,6 @@
 #include "algo/photo/facade_export.h"
 
-#include "algo/image.h"
+#include "io/image_io.h"
 #include "model/atomic_file.h"
 #include "model/error.h"
 

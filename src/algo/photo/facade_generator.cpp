@@ -1,12 +1,9 @@
 #include "algo/photo/facade_generator.h"
 
-#include "model/atomic_file.h"
+#include "io/image_io.h"
 #include "model/error.h"
 
 #include <nlohmann/json.hpp>
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -130,18 +127,10 @@ GeneratedFacade generateFacade(const FacadeParams& p) {
 
 void saveFacadePng(const std::string& path, const ImageRgb8& image) {
     if (image.empty()) throw IoError(path, "cannot write an empty image");
-    cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.data.data()));
-    cv::Mat bgr;
-    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-    std::vector<unsigned char> bytes;
-    try {
-        if (!cv::imencode(".png", bgr, bytes,
-                          {cv::IMWRITE_PNG_COMPRESSION, 9, cv::IMWRITE_PNG_STRATEGY, cv::IMWRITE_PNG_STRATEGY_FILTERED}))
-            throw IoError(path, "cannot encode PNG");
-    } catch (const cv::Exception& e) {
-        throw IoError(path, std::string("cannot encode PNG: ") + e.what());
-    }
-    writeFileAtomically(path, std::string(bytes.begin(), bytes.end()));
+    ImageWriteOptions o;
+    o.pngCompression = 9;
+    o.pngFiltered = true;
+    saveImage(path, image, o);
 }
 
 std::string facadeTruthJson(const FacadeParams& p, const GeneratedFacade& f) {

@@ -9,7 +9,7 @@
 //
 // Coordinates are image pixels, origin top-left, y down, rectangles half-open.
 
-#include "algo/image.h"
+#include "io/image_io.h"  // ImageRgb8, and saveImage for the callers that write a generated façade
 #include "model/geometry.h"
 
 #include <cstdint>

@@ -4,7 +4,8 @@
 // whose members must all receive the SAME relative split, the members are resampled to a common
 // size and averaged into one image, which is split once.
 
-#include "algo/image.h"
+#include "model/geometry.h"
+#include "model/image.h"
 
 #include <span>
 

@@ -1,8 +1,8 @@
 #include "algo/photo/rectify.h"
 
+#include "io/image_io.h"
 #include "model/error.h"
 
-#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>

@@ -7,7 +7,8 @@
 // Corners are in pixels of façade F's image (origin top-left, y down), in the order top-left,
 // top-right, bottom-right, bottom-left. The result is written to PATH and added as a new façade.
 
-#include "algo/image.h"
+#include "model/geometry.h"
+#include "model/image.h"
 #include "algo/image_cache.h"
 #include "model/actions/action_registry.h"
 
