@@ -7,7 +7,7 @@
 // (the defaults below).
 
 #include "algo/photo/facade_generator.h"
-#include "algo/image.h"
+#include "io/image_io.h"
 #include "cli/cli_command.h"
 #include "model/atomic_file.h"
 
@@ -21,6 +21,7 @@ namespace {
 struct Options {
     std::string out;
     std::string truth;
+    std::string labels;
     FacadeParams p;
 };
 
@@ -40,9 +41,19 @@ int run(const Options& o) {
     const GeneratedFacade f = generateFacade(o.p);
     saveFacadePng(o.out, f.image);
     if (!o.truth.empty()) writeFileAtomically(o.truth, facadeTruthJson(o.p, f));
+    if (!o.labels.empty()) {
+        // CMP's class ids (effort --truth reads this): 2 = façade, 3 = window.
+        ImageGray8 labels(f.image.width, f.image.height);
+        std::fill(labels.data.begin(), labels.data.end(), std::uint8_t{2});
+        for (const PixelRect& w : f.windows)
+            for (int y = w.y; y < w.y + w.h; ++y)
+                std::fill_n(labels.data.begin() + static_cast<std::ptrdiff_t>(y) * labels.width + w.x, w.w, std::uint8_t{3});
+        saveImage(o.labels, labels, ImageWriteOptions{9, false, 95});
+    }
     std::cout << o.out << ": " << o.p.width << "x" << o.p.height << ", " << f.windows.size() << " windows ("
               << o.p.floors << " floors x " << o.p.columns << " columns), seed " << o.p.seed << "\n";
     if (!o.truth.empty()) std::cout << o.truth << ": ground truth written\n";
+    if (!o.labels.empty()) std::cout << o.labels << ": label map written (CMP ids: 2 facade, 3 window)\n";
     return 0;
 }
 
@@ -51,6 +62,7 @@ RunFunction setup(CLI::App& sub) {
     o->p = sampleDefaults();
     sub.add_option("out", o->out, "Output PNG (written at maximum compression)")->required();
     sub.add_option("--truth", o->truth, "Write the ground truth (windows, row/column edges, parameters) as JSON");
+    sub.add_option("--labels", o->labels, "Write the windows as a label map PNG (CMP class ids: 2 facade, 3 window)");
     sub.add_option("--width", o->p.width, "Image width in pixels")->capture_default_str();
     sub.add_option("--height", o->p.height, "Image height in pixels")->capture_default_str();
     sub.add_option("--floors", o->p.floors, "Rows of windows")->capture_default_str();
