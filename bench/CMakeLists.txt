@@ -28,3 +28,15 @@ if(TARGET bench_lidar_cgal)
   target_link_libraries(bench_lidar_cgal PRIVATE CGAL::CGAL Eigen3::Eigen)
   target_compile_definitions(bench_lidar_cgal PRIVATE CGAL_EIGEN3_ENABLED)
 endif()
+# bench_startup times whole processes: the two front ends and its two baselines (an empty C++
+# program; a decode-only process linking fenestra_io alone).
+add_executable(startup_empty startup_empty.cpp)
+add_executable(startup_decode startup_decode.cpp)
+target_link_libraries(startup_decode PRIVATE fenestra_io fenestra_model)
+if(TARGET bench_startup)
+  target_link_libraries(bench_startup PRIVATE nlohmann_json::nlohmann_json)
+  add_dependencies(bench_startup fenestra-cli fenestra startup_empty startup_decode)
+  target_compile_definitions(bench_startup PRIVATE
+    FENESTRA_CLI="$<TARGET_FILE:fenestra-cli>" FENESTRA_STUDIO="$<TARGET_FILE:fenestra>"
+    FENESTRA_STARTUP_EMPTY="$<TARGET_FILE:startup_empty>" FENESTRA_STARTUP_DECODE="$<TARGET_FILE:startup_decode>")
+endif()

@@ -19,9 +19,10 @@ struct CliResult {
     }
 };
 
-inline CliResult runCli(const std::string& args) {
+/// `env`: assignments put before the command ("LD_DEBUG=files"), for the shell.
+inline CliResult runCli(const std::string& args, const std::string& env = "") {
     CliResult r;
-    const std::string cmd = std::string(FENESTRA_CLI) + " " + args + " 2>&1";
+    const std::string cmd = (env.empty() ? "" : env + " ") + std::string(FENESTRA_CLI) + " " + args + " 2>&1";
     FILE* p = ::popen(cmd.c_str(), "r");
     if (!p) return r;
     std::array<char, 4096> buf{};
