@@ -3,7 +3,7 @@
 # executables link libFuzzer's main. scripts/fuzz.sh builds and runs them; corpus/<format>/ holds the
 # seeds (written by fuzz_make_seeds from the project's own writers and synth), regression/<format>/
 # every input that once failed (replayed by fenestra_io_tests' FuzzRegression tests).
-set(FENESTRA_FUZZ_TARGETS ply las pcd xyz obj off citygml cityjson offc project script image)
+set(FENESTRA_FUZZ_TARGETS ply las laz pcd xyz obj off citygml cityjson offc project script image)
 # The image reader (loadImage, OpenCV imgcodecs) is compiled into the targets that need it rather
 # than linking fenestra_algo, so fuzzing never waits for the CGAL translation units.
 if(EXISTS ${PROJECT_SOURCE_DIR}/src/io/image_io.cpp)
@@ -28,10 +28,10 @@ target_include_directories(fuzz_make_seeds PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(fuzz_make_seeds PRIVATE FENESTRA_SHARED_DATA="")  # io_test_util.h names it
 fenestra_target_warnings(fuzz_make_seeds)
 
-# CityGML is read by a module opened at run time (src/io/citygml_module.cpp): build it with the fuzzer.
-if(TARGET fenestra_citygml)
-  get_target_property(_fenestra_citygml_type fenestra_citygml TYPE)
-  if(_fenestra_citygml_type STREQUAL "MODULE_LIBRARY")
-    add_dependencies(fuzz_citygml fenestra_citygml)
-  endif()
+# CityGML is read by a module opened at run time (src/io/citygml_module.cpp): built with the fuzzers.
+if(COMMAND fenestra_uses_io_modules)
+  foreach(format ${FENESTRA_FUZZ_TARGETS})
+    fenestra_uses_io_modules(fuzz_${format})
+  endforeach()
+  fenestra_uses_io_modules(fuzz_make_seeds)
 endif()

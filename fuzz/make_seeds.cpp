@@ -5,7 +5,11 @@
 // through the tests' LAS writer, PCD, CSV, CityGML, CityJSON). Small on purpose: the fuzzer mutates
 // them many thousand times a second.
 
+#if __has_include("io/image_io.h")  // image IO moves from algo/ to io/ (issue 10)
+#include "io/image_io.h"
+#else
 #include "algo/image.h"
+#endif
 #include "algo/photo/facade_generator.h"
 #include "io/las_test_writer.h"
 #include "io/mesh_io.h"
@@ -105,6 +109,7 @@ void pointSeeds() {
         }
         put("las", "format" + std::to_string(format) + ".las", test::makeLas(spec));
     }
+    writePointCloud(out("laz", "cloud.laz"), c);  // Fenestra's LAZ writer (compressor 3)
 
     const std::string head = "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z intensity\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\nWIDTH " +
                              std::to_string(c.size()) + "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " + std::to_string(c.size()) + "\nDATA ";

@@ -8,7 +8,8 @@
 # Exits non-zero on any finding (crash, sanitizer report, leak, timeout, out-of-memory); the failing
 # input is left in BUILD/fuzz-artifacts/<format>/ — fix the bug, then copy it to fuzz/regression/.
 # Environment: FENESTRA_FUZZ_BUILD_DIR (default build-fuzz/), FENESTRA_FUZZ_TARGETS (e.g. "ply las"),
-# FENESTRA_JOBS, FENESTRA_FUZZ_NO_BUILD=1 (use the build dir as it is).
+# FENESTRA_JOBS, FENESTRA_FUZZ_NO_BUILD=1 (use the build dir as it is), FENESTRA_FUZZ_RUNS=N (instead
+# of a time: N inputs per target from a fixed seed, so a CI run is the same run every time).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds="${1:-60}"
@@ -55,7 +56,9 @@ for t in $targets; do
   fi
   # 2. Fuzz. -timeout: one input running 10 s is a hang; -malloc_limit_mb: a reader that believes
   # a header's count and allocates a GiB is a finding, not a slow test.
-  if "$bin" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=1024 -print_final_stats=1 \
+  budget=(-max_total_time="$seconds")
+  [[ -n "${FENESTRA_FUZZ_RUNS:-}" ]] && budget=(-runs="$FENESTRA_FUZZ_RUNS" -seed=1)
+  if "$bin" "${budget[@]}" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=1024 -print_final_stats=1 \
       -artifact_prefix="$artifacts" "$corpus" "$root/fuzz/corpus/$t" >"$log/$t.log" 2>&1; then
     :
   else
