@@ -77,23 +77,21 @@ TEST(AutoSplitPreview, KeysCycleThePreviewAndAcceptIsOneUndoStep) {
     // The best alternative of this façade: window tops and bottoms of its 3 floors (truth ±3 px).
     ASSERT_EQ(best.size(), 6u);
 
-    // N: the next-best alternative is shown; the frame changes with it.
-    int shown = 0;
-    for (int i = 1; i < static_cast<int>(p->plan.options.size()); ++i) {
-        press(st, kKeyN);
-        ASSERT_TRUE(st.autoSplitPreview());
-        EXPECT_EQ(st.autoSplitPreview()->index, i);
-        if (st.autoSplitPreview()->plan.options[static_cast<std::size_t>(i)].apps[0].positions != best) {
-            shown = i;
-            break;
-        }
-    }
-    ASSERT_GT(shown, 0) << "some alternative differs from the best";
+    // N: the next-best alternative is shown (alternatives are distinct); the frame changes with it.
+    press(st, kKeyN);
+    ASSERT_TRUE(st.autoSplitPreview());
+    EXPECT_EQ(st.autoSplitPreview()->index, 1);
+    EXPECT_NE(st.autoSplitPreview()->plan.options[1].apps[0].positions, best);
     const ImageRgb8 other = st.renderOffscreen(2);
     EXPECT_GT(differingPixels(first, other), 100) << "cycling changes the preview on screen";
     EXPECT_TRUE(d.tree().shape(root).isLeaf());
     EXPECT_EQ(st.session().undoStack().size(), steps);
-    const std::vector<double> chosen = st.autoSplitPreview()->plan.options[static_cast<std::size_t>(shown)].apps[0].positions;
+    // Cycle on to an alternative that adds lines (k = 1, no line, ranks too) or around to the best.
+    while (st.autoSplitPreview()->index != 0 && st.autoSplitPreview()->plan.options[static_cast<std::size_t>(st.autoSplitPreview()->index)].lines == 0)
+        press(st, kKeyN);
+    const std::vector<double> chosen =
+        st.autoSplitPreview()->plan.options[static_cast<std::size_t>(st.autoSplitPreview()->index)].apps[0].positions;
+    ASSERT_FALSE(chosen.empty());
 
     // Enter applies what is shown: exactly one undo step, with exactly those lines.
     press(st, kKeyEnter);

@@ -679,6 +679,11 @@ std::vector<GridCandidate> gridSplit(const ImageRgb8& image, std::span<const Pix
         }
     }
     std::stable_sort(out.begin(), out.end(), [](const GridCandidate& a, const GridCandidate& b) { return a.score < b.score; });
+    // An alternative that places exactly the lines of a better one is no alternative: drop it.
+    std::vector<GridCandidate> distinct;
+    for (GridCandidate& c : out)
+        if (std::none_of(distinct.begin(), distinct.end(), [&](const GridCandidate& d) { return d.splits == c.splits; })) distinct.push_back(std::move(c));
+    out = std::move(distinct);
     if (static_cast<int>(out.size()) > std::max(1, p.alternatives)) out.resize(static_cast<std::size_t>(std::max(1, p.alternatives)));
     return out;
 }
