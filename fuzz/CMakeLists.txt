@@ -3,7 +3,7 @@
 # executables link libFuzzer's main. scripts/fuzz.sh builds and runs them; corpus/<format>/ holds the
 # seeds (written by fuzz_make_seeds from the project's own writers and synth), regression/<format>/
 # every input that once failed (replayed by fenestra_io_tests' FuzzRegression tests).
-set(FENESTRA_FUZZ_TARGETS ply las laz pcd xyz obj off citygml cityjson offc project script image)
+set(FENESTRA_FUZZ_TARGETS ply las laz pcd xyz obj off citygml cityjson citymodel offc project script image)
 # The image reader (loadImage, OpenCV imgcodecs) is compiled into the targets that need it rather
 # than linking fenestra_algo, so fuzzing never waits for the CGAL translation units.
 if(EXISTS ${PROJECT_SOURCE_DIR}/src/io/image_io.cpp)

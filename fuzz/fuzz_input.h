@@ -18,11 +18,13 @@
 
 namespace fenestra::fuzz {
 
-/// A file named fuzz_<pid><suffix> holding `data` (rewritten on every call).
+/// A file named fuzz_<pid><suffix> holding `data` (rewritten on every call). A target that reads
+/// two kinds of file uses one Slot per kind (each keeps the suffix of its first call).
+template <int Slot = 0>
 inline const std::string& writeInput(const std::uint8_t* data, std::size_t size, const std::string& suffix) {
     static const std::string path = [&] {
         std::filesystem::path dir = std::filesystem::exists("/dev/shm") ? "/dev/shm" : std::filesystem::temp_directory_path();
-        return (dir / ("fenestra_fuzz_" + std::to_string(::getpid()) + suffix)).string();
+        return (dir / ("fenestra_fuzz_" + std::to_string(::getpid()) + "_" + std::to_string(Slot) + suffix)).string();
     }();
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
     out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));

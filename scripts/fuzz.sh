@@ -15,7 +15,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds="${1:-60}"
 build="${FENESTRA_FUZZ_BUILD_DIR:-$root/build-fuzz}"
 jobs="${FENESTRA_JOBS:-$(nproc)}"
-all_targets="ply las laz pcd xyz obj off citygml cityjson offc project script image"
+all_targets="ply las laz pcd xyz obj off citygml cityjson citymodel offc project script image"
 targets="${FENESTRA_FUZZ_TARGETS:-$all_targets}"
 
 if [[ "${FENESTRA_FUZZ_NO_BUILD:-0}" != 1 ]]; then
