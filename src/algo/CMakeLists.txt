@@ -10,9 +10,3 @@ fenestra_target_warnings(fenestra_algo)
 # CGAL (header-only; alpha shapes of the LiDAR pipeline) stays private: only *_cgal.cpp include it.
 find_package(CGAL REQUIRED)
 target_link_libraries(fenestra_algo PRIVATE CGAL::CGAL)
-# Image codecs of fenestra_io's image_io.cpp (libpng, libjpeg-turbo, stb_image: they replace OpenCV's
-# imgcodecs, whose GDAL and codec dependencies cost ~70 ms per process start). Set from here for
-# now because src/io/CMakeLists.txt holds a neighbour's uncommitted edit; the same lines are there
-# too and this block goes once that file is committed (linking twice is harmless).
-pkg_check_modules(FENESTRA_IMAGE_CODECS_ALGO REQUIRED IMPORTED_TARGET libpng libjpeg stb)
-target_link_libraries(fenestra_io PRIVATE PkgConfig::FENESTRA_IMAGE_CODECS_ALGO)

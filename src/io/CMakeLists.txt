@@ -19,6 +19,10 @@ list(REMOVE_ITEM IO_SOURCES ${FENESTRA_CITYGML_MODULE_SOURCES})
 add_library(fenestra_io STATIC ${IO_SOURCES})
 target_link_libraries(fenestra_io PUBLIC fenestra_model PRIVATE tinyobjloader::tinyobjloader_double ${CMAKE_DL_LIBS})
 fenestra_target_warnings(fenestra_io)
+# Image files (image_io.cpp): libpng and libjpeg-turbo directly, stb_image for the rare formats.
+# They replace OpenCV's imgcodecs, whose GDAL and codec dependencies cost ~70 ms per process start.
+pkg_check_modules(FENESTRA_IMAGE_CODECS REQUIRED IMPORTED_TARGET libpng libjpeg stb)
+target_link_libraries(fenestra_io PRIVATE PkgConfig::FENESTRA_IMAGE_CODECS)
 # glTF 2.0 export of city models (gltf_writer.cpp): Debian ships tinygltf as a shared library.
 find_package(TinyGLTF REQUIRED)
 target_link_libraries(fenestra_io PRIVATE TinyGLTF::TinyGLTF)
