@@ -4,6 +4,7 @@
 // is a valid file written by Fenestra's own writers and must read. Under FENESTRA_SANITIZE the same
 // test catches a leak or an out-of-bounds access the fix was meant to remove.
 
+#include "io/city_model_io.h"
 #include "io/laz/copc.h"
 #include "io/mesh_io.h"
 #include "io/offc_io.h"
@@ -47,6 +48,7 @@ const std::map<std::string, std::function<void(const std::string&)>>& readers() 
         {"off", [](const std::string& p) { (void)readMesh(p); }},
         {"citygml", [](const std::string& p) { (void)readMesh(p); }},
         {"cityjson", [](const std::string& p) { (void)readMesh(p); }},
+        {"citymodel", [](const std::string& p) { (void)readCityModel(p); }},
         {"offc", [](const std::string& p) { (void)readCodedMesh(p); }},
         {"project", [](const std::string& p) { (void)loadProject(p); }},
         {"script", [](const std::string& p) { (void)parseScript(readFile(p), p, fs::path(p).parent_path().string()); }},
@@ -59,7 +61,7 @@ const std::map<std::string, std::function<void(const std::string&)>>& readers() 
 std::string asFuzzInput(const fs::path& file, const std::string& format, const fs::path& dir) {
     static const std::map<std::string, std::string> ext = {{"ply", ".ply"}, {"las", ".las"}, {"laz", ".laz"}, {"pcd", ".pcd"},
                                                            {"xyz", ".xyz"}, {"obj", ".obj"}, {"off", ".off"}, {"citygml", ".gml"},
-                                                           {"cityjson", ".city.json"}, {"offc", ".offc"}, {"project", ".fenestra"},
+                                                           {"cityjson", ".city.json"}, {"citymodel", ".gml"}, {"offc", ".offc"}, {"project", ".fenestra"},
                                                            {"script", ".txt"}};
     const fs::path out = dir / (file.filename().string() + ext.at(format));
     fs::copy_file(file, out, fs::copy_options::overwrite_existing);
