@@ -84,6 +84,19 @@ std::vector<PlacedElement> windows(int n, double w, double h, const FaceCode& c 
     return out;
 }
 
+// Three of the paper's balcony f2 on 2 × 1.2 m faces, 3 m apart at wall height 6 m.
+std::vector<PlacedElement> threeBalconies() {
+    std::vector<PlacedElement> els;
+    for (int i = 0; i < 3; ++i) {
+        PlacedElement e;
+        e.cpm = rect(2.0, 1.2, balconyCodes());
+        e.frame = wallFrame();
+        e.position = {1.0 + 3.0 * i, 6.0};
+        els.push_back(e);
+    }
+    return els;
+}
+
 glm::dvec3 boxLo(const SculptBox& b) {
     glm::dvec3 lo(1e300);
     for (const auto& p : b.base) lo = glm::min(lo, glm::min(p, p + b.extrusion));
@@ -265,14 +278,7 @@ TEST(Sculpt, ProtrusionsAddVolume) {
 }
 
 TEST(Sculpt, BalconyVolumeByHand) {
-    std::vector<PlacedElement> els;
-    for (int i = 0; i < 3; ++i) {
-        PlacedElement e;
-        e.cpm = rect(2.0, 1.2, balconyCodes());
-        e.frame = wallFrame();
-        e.position = {1.0 + 3.0 * i, 6.0};
-        els.push_back(e);
-    }
+    const std::vector<PlacedElement> els = threeBalconies();
     // Per balcony: slab 2 × 1.2 × 0.5 = 1.2, hollow 1.9 × 0.4 × 0.5 = 0.38, B3 1.9 × 0.5 × 0.1 = 0.095
     // (half in the slab's back wall, half in the building): +0.725 m³.
     const auto fast = sculpt::sculpt(kWall, els);
@@ -557,16 +563,19 @@ TEST(SculptSemantics, WindowsDoorsAndRevealsInBothPaths) {
     ASSERT_EQ(openingKind(els[0]), OpeningKind::Window);
     ASSERT_EQ(openingKind(door), OpeningKind::Door);
     for (auto path : {SculptOptions::Path::Corefinement, SculptOptions::Path::Nef}) {
-        SculptOptions o;
-        o.path = path;
-        const auto r = sculpt::sculpt(kWall, els, o);
+        SculptOptions opts;
+        opts.path = path;
+        const auto r = sculpt::sculpt(kWall, els, opts);
         const std::string what = r.stats.path;
         SCOPED_TRACE(what);
         ASSERT_EQ(r.mesh.faceLabels.size(), r.mesh.faces.size());
         ASSERT_EQ(r.origins.size(), r.mesh.faces.size());
         EXPECT_EQ(r.stats.facesWithoutSource, 0u);
-        if (path == SculptOptions::Path::Corefinement) EXPECT_EQ(r.stats.facesAttributedGeometrically, 0u);  // all through the visitor
-        else EXPECT_GT(r.stats.facesAttributedGeometrically, 0u);
+        if (path == SculptOptions::Path::Corefinement) {
+            EXPECT_EQ(r.stats.facesAttributedGeometrically, 0u);  // all through the visitor
+        } else {
+            EXPECT_GT(r.stats.facesAttributedGeometrically, 0u);
+        }
         const MeshCheck c = checkMesh(r.mesh);
         EXPECT_TRUE(c.ok()) << c.summary();
         EXPECT_EQ(c.duplicateVertices, 0u);
@@ -625,14 +634,7 @@ TEST(SculptSemantics, CoarseLabelsAreKept) {
 // the slab's underside and B3's head in the wall OuterCeilingSurface, the same in both paths and in
 // Algorithm 1's one-box-at-a-time order.
 TEST(SculptSemantics, BalconySurfaces) {
-    std::vector<PlacedElement> els;
-    for (int i = 0; i < 3; ++i) {
-        PlacedElement e;
-        e.cpm = rect(2.0, 1.2, balconyCodes());
-        e.frame = wallFrame();
-        e.position = {1.0 + 3.0 * i, 6.0};
-        els.push_back(e);
-    }
+    const std::vector<PlacedElement> els = threeBalconies();
     SculptOptions nef, seq;
     nef.path = SculptOptions::Path::Nef;
     seq.staged = false;
@@ -649,7 +651,9 @@ TEST(SculptSemantics, BalconySurfaces) {
         EXPECT_NEAR(areas["OuterCeilingSurface"], 3 * 1.095, 1e-9);
         EXPECT_EQ(areas.count("Window"), 0u);
         for (std::size_t f = 0; f < r.mesh.faces.size(); ++f)
-            if (r.mesh.faceLabels[f].rfind("Outer", 0) == 0) EXPECT_EQ(r.origins[f].kind, FaceOrigin::Kind::Installation);
+            if (r.mesh.faceLabels[f].rfind("Outer", 0) == 0) {
+                EXPECT_EQ(r.origins[f].kind, FaceOrigin::Kind::Installation);
+            }
     }
 }
 
