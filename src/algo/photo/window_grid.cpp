@@ -36,12 +36,29 @@ void blurRow(const float* in, float* out, int n, int r) {
     }
 }
 
-// Rows of a row-major W-wide image averaged over [y - r, y + r] clipped to [0, H), one y after the
-// other (a rolling sum: row-major and vectorisable).
+// Grey rows of a region, converted from the RGB image when asked for (no region-sized buffer: a
+// one-shot CLI call would pay a page fault per 4 KiB of it, more than the profiles cost).
+class GreyRows {
+public:
+    GreyRows(const ImageRgb8& image, const PixelRect& r) : m_image(image), m_r(r) {}
+    int width() const { return m_r.w; }
+    int height() const { return m_r.h; }
+    void row(int y, float* dst) const {
+        const std::uint8_t* px = m_image.at(m_r.x, m_r.y + y);
+        for (int x = 0; x < m_r.w; ++x, px += 3) dst[x] = 0.299f * px[0] + 0.587f * px[1] + 0.114f * px[2];
+    }
+
+private:
+    const ImageRgb8& m_image;
+    PixelRect m_r;
+};
+
+// Rows averaged over [y - r, y + r] clipped to [0, H), one y after the other (a rolling sum:
+// row-major and vectorisable).
 class RollingRows {
 public:
-    RollingRows(const std::vector<float>& g, int W, int H, int r) : m_g(g), m_W(W), m_H(H), m_r(r), m_sum(static_cast<std::size_t>(W), 0.0f), m_out(static_cast<std::size_t>(W)) {
-        for (int y = 0; y <= std::min(r, H - 1); ++y) add(y, 1.0f);
+    RollingRows(const GreyRows& g, int r) : m_g(g), m_W(g.width()), m_H(g.height()), m_r(r), m_sum(static_cast<std::size_t>(m_W), 0.0f), m_tmp(static_cast<std::size_t>(m_W)), m_out(static_cast<std::size_t>(m_W)) {
+        for (int y = 0; y <= std::min(r, m_H - 1); ++y) add(y, 1.0f);
     }
     // The blurred row y; call with y = 0, 1, 2, ... in order.
     const float* row(int y) {
@@ -55,12 +72,12 @@ public:
 
 private:
     void add(int y, float sign) {
-        const float* src = m_g.data() + static_cast<std::size_t>(y) * m_W;
-        for (int x = 0; x < m_W; ++x) m_sum[static_cast<std::size_t>(x)] += sign * src[x];
+        m_g.row(y, m_tmp.data());
+        for (int x = 0; x < m_W; ++x) m_sum[static_cast<std::size_t>(x)] += sign * m_tmp[static_cast<std::size_t>(x)];
     }
-    const std::vector<float>& m_g;
+    const GreyRows& m_g;
     int m_W, m_H, m_r;
-    std::vector<float> m_sum, m_out;
+    std::vector<float> m_sum, m_tmp, m_out;
 };
 
 // band: edges that run ACROSS several units (window sides, mullions for h), read after blurring
@@ -71,12 +88,8 @@ private:
 Chain regionProfiles(const ImageRgb8& image, const PixelRect& r, bool horizontal, const GridSplitParams& p, const std::vector<char>* mask,
                      bool needEdge) {
     const int W = r.w, H = r.h;
-    std::vector<float> g(static_cast<std::size_t>(W) * H);
-    for (int y = 0; y < H; ++y) {
-        const std::uint8_t* px = image.at(r.x, r.y + y);
-        float* dst = g.data() + static_cast<std::size_t>(y) * W;
-        for (int x = 0; x < W; ++x, px += 3) dst[x] = 0.299f * px[0] + 0.587f * px[1] + 0.114f * px[2];
-    }
+    const GreyRows g(image, r);
+    std::vector<float> src(static_cast<std::size_t>(W));
     Chain c;
     c.start = horizontal ? r.y : r.x;
     c.n = horizontal ? H : W;
@@ -96,7 +109,7 @@ Chain regionProfiles(const ImageRgb8& image, const PixelRect& r, bool horizontal
     std::vector<float> cur(static_cast<std::size_t>(W)), prev(static_cast<std::size_t>(W));
     if (horizontal) {
         // band[y] = sum_x w |B(y, x+1) - B(y, x)|, B = g blurred vertically by rb.
-        RollingRows vb(g, W, H, rb);
+        RollingRows vb(g, rb);
         for (int y = 0; y < H; ++y) {
             const float* row = vb.row(y);
             double s = 0.0;
@@ -105,8 +118,8 @@ Chain regionProfiles(const ImageRgb8& image, const PixelRect& r, bool horizontal
         }
         // edge[y] = sum_x w |C(y, x) - C(y-1, x)|, C = g blurred horizontally by re.
         for (int y = 0; y < H; ++y) {
-            const float* src = g.data() + static_cast<std::size_t>(y) * W;
-            blurRow(src, cur.data(), W, re);
+            g.row(y, src.data());
+            blurRow(src.data(), cur.data(), W, re);
             double e = 0.0, d = 0.0;
             for (int x = 0; x < W; ++x) d += w[static_cast<std::size_t>(x)] * src[x];
             if (y > 0 && needEdge)
@@ -119,8 +132,8 @@ Chain regionProfiles(const ImageRgb8& image, const PixelRect& r, bool horizontal
         // band[x] = sum_y w |C(y+1, x) - C(y, x)|, C = g blurred horizontally by rb (across the columns).
         std::vector<double> band(static_cast<std::size_t>(W), 0.0), edge(static_cast<std::size_t>(W), 0.0), dark(static_cast<std::size_t>(W), 0.0);
         for (int y = 0; y < H; ++y) {
-            const float* src = g.data() + static_cast<std::size_t>(y) * W;
-            blurRow(src, cur.data(), W, rb);
+            g.row(y, src.data());
+            blurRow(src.data(), cur.data(), W, rb);
             const float wy = w[static_cast<std::size_t>(y)];
             if (y > 0 && wy > 0.0f)
                 for (int x = 0; x < W; ++x) band[static_cast<std::size_t>(x)] += wy * std::abs(cur[static_cast<std::size_t>(x)] - prev[static_cast<std::size_t>(x)]);
@@ -129,7 +142,7 @@ Chain regionProfiles(const ImageRgb8& image, const PixelRect& r, bool horizontal
             cur.swap(prev);
         }
         // edge[x] = sum_y w |B(y, x) - B(y, x-1)|, B = g blurred vertically by re (along the columns).
-        RollingRows vb(g, W, H, needEdge ? re : 0);
+        RollingRows vb(g, needEdge ? re : 0);
         for (int y = 0; y < H && needEdge; ++y) {
             const float* row = vb.row(y);
             const float wy = w[static_cast<std::size_t>(y)];
