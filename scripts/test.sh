@@ -6,6 +6,8 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/install-deps.sh"
 "$root/scripts/install-oracles.sh"
 export FENESTRA_REQUIRE_ORACLES=1
+# The city runner's Slurm test starts its own one-node cluster (scripts/slurm-cluster.sh): required here.
+export FENESTRA_REQUIRE_SLURM=1
 "$root/scripts/build.sh"
 cd "${FENESTRA_BUILD_DIR:-$root/build}"
 ctest --output-on-failure -j "${FENESTRA_JOBS:-$(nproc)}" --timeout 900

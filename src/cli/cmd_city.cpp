@@ -4,6 +4,7 @@
 
 #include "cli/city/city_jobs.h"
 #include "cli/cli_command.h"
+#include "cli/coarse_input.h"
 #include "model/error.h"
 
 #include <iostream>
@@ -11,19 +12,6 @@
 
 namespace fenestra::cli {
 namespace {
-
-std::vector<std::string> splitList(const std::string& s) {
-    std::vector<std::string> out;
-    std::size_t pos = 0;
-    while (pos <= s.size()) {
-        const std::size_t c = s.find(',', pos);
-        std::string item = s.substr(pos, c == std::string::npos ? std::string::npos : c - pos);
-        if (!item.empty()) out.push_back(std::move(item));
-        if (c == std::string::npos) break;
-        pos = c + 1;
-    }
-    return out;
-}
 
 struct CityArgs {
     city::PlanOptions plan;
@@ -77,7 +65,7 @@ RunFunction setup(CLI::App& sub) {
     submit->add_flag("--slurm", a->slurm, "Submit to Slurm (sbatch --array)")->required();
     submit->add_option("--partition", a->partition, "Slurm partition");
     submit->add_option("--time", a->time, "Slurm time limit per task (e.g. 0:30:00)");
-    submit->add_flag("--wait", a->wait, "Return when every task has ended (sbatch --wait)");
+    submit->add_flag("--wait", a->wait, "Return when every task has ended");
     CLI::App* status = sub.add_subcommand("status", "Done / failed / pending / running, from the job directory");
     status->add_option("jobdir", a->jobDir)->required();
     status->add_flag("--json", a->json, "Last line: {\"done\", \"failed\", \"pending\", \"running\"}");

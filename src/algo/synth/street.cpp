@@ -111,6 +111,14 @@ StreetBuilding makeBuilding(int index, Dice& dice, double x, const glm::dvec3& w
                 bal.depth = 1.0;
                 front.balconies.push_back(bal);
             }
+    // A stepped gable: the top storey stands only over the middle columns (the outline steps in by
+    // one column on each side), so the top window row is narrower than the wall.
+    if (s.kind == "gabled" && columns >= 3 && upper >= 2) {
+        const double top = lines[lines.size() - 2];
+        const double rise = b.height() - top;
+        front.cutouts.push_back({0.0, top, pitch, rise});
+        front.cutouts.push_back({b.width - pitch, top, pitch, rise});
+    }
     // Side and back walls: a plain grid, so a scanner that turns its profiles sees windows there too.
     const StreetTemplate& back = tpl("street_window_a");
     b.walls[2].grid = {columns, back.width, back.height, 1.0, back.depth, {}, {}};

@@ -454,7 +454,7 @@ std::string submitSlurm(const std::string& jobDir, const SlurmOptions& o) {
     writeFileAtomically(script, s);
     fs::permissions(script, fs::perms::owner_all | fs::perms::group_read | fs::perms::others_read, ec);
 
-    std::string cmd = "sbatch --parsable --array=" + array + (o.wait ? " --wait" : "") + " '" + script + "' 2>&1";
+    std::string cmd = "sbatch --parsable --array=" + array + " '" + script + "' 2>&1";
     FILE* p = ::popen(cmd.c_str(), "r");
     if (!p) throw IoError("sbatch", "cannot run sbatch");
     std::string out;
@@ -463,12 +463,37 @@ std::string submitSlurm(const std::string& jobDir, const SlurmOptions& o) {
     const int status = ::pclose(p);
     std::string id = out.substr(0, out.find_first_of(";\n"));
     const bool idOk = !id.empty() && std::all_of(id.begin(), id.end(), [](char c) { return c >= '0' && c <= '9'; });
-    // With --wait sbatch exits non-zero when a task failed: the tasks' own files say which.
-    if (!idOk || (!o.wait && !(WIFEXITED(status) && WEXITSTATUS(status) == 0))) {
+    if (!idOk || !(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
         while (!out.empty() && out.back() == '\n') out.pop_back();
         throw IoError("sbatch", out.empty() ? "submission failed (is Slurm installed and SLURM_CONF set?)" : out);
     }
     writeJobJson(dir, "slurm/submitted.json", {{"job_id", id}, {"array", array}, {"tasks", todo.size()}, {"submitted", static_cast<long long>(std::time(nullptr))}});
+    if (o.wait) {
+        // Wait on the job directory itself (every task ends by writing result.json or failed.json),
+        // polling 4 times a second: sbatch --wait polls Slurm with growing intervals of up to 10 s
+        // (measured: a 6-task array took 11 s against 2.3 s locally). A task Slurm ends before it can
+        // write anything (time limit, node failure) leaves its job pending: once squeue no longer
+        // lists the array, stop waiting and let status say so.
+        int idle = 0;
+        for (;;) {
+            bool open = false;
+            for (const int i : todo) {
+                const JobState st = jobStatus(dir, m.jobs[static_cast<std::size_t>(i)]).state;
+                if (st == JobState::Pending || st == JobState::Running) open = true;
+            }
+            if (!open) break;
+            if (++idle % 20 == 0) {  // every 5 s, ask Slurm whether the array still exists
+                FILE* q = ::popen(("squeue -h -j " + id + " 2>/dev/null").c_str(), "r");
+                bool listed = false;
+                if (q) {
+                    while (std::fgets(buf, sizeof buf, q)) listed = true;
+                    ::pclose(q);
+                }
+                if (!listed) break;
+            }
+            std::this_thread::sleep_for(std::chrono::milliseconds(250));
+        }
+    }
     return id;
 }
 

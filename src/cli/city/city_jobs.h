@@ -50,7 +50,7 @@ StatusCounts runLocal(const std::string& jobDir, const RunOptions& options);
 
 struct SlurmOptions {
     std::string partition, time;
-    bool wait = false;  // sbatch --wait: return when every task has ended
+    bool wait = false;  // return when every task has ended (polls the job directory)
 };
 /// Writes JOBDIR/slurm/array.sh and submits it for the jobs that are not done. Returns the Slurm job
 /// id ("" when nothing was left to do). Throws IoError when sbatch is missing or refuses.
