@@ -36,6 +36,12 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
+std::string metres(double m) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", m);
+    return buf;
+}
+
 double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 std::string absolute(const std::string& p) {
@@ -170,7 +176,14 @@ Manifest planCity(const PlanOptions& o) {
     std::vector<BuildingFootprint> footprints;
     std::vector<Mesh> coarse;
     for (const std::string& id : ids) {
-        coarse.push_back(cityObjectMesh(model, id));
+        // The building's best model: the highest LoD among it and its parts, all of that LoD (3D BAG
+        // keeps an LoD0 footprint on the Building and LoD 1.2/1.3/2.2 solids on its BuildingPart:
+        // mixing the footprint into the solid would leave a face inside the volume).
+        double best = -1.0;
+        for (const std::string& part : model.withDescendants(id))
+            if (const CityObject* o = model.find(part))
+                for (const CityGeometry& g : o->geometries) best = std::max(best, g.lodValue());
+        coarse.push_back(cityObjectMesh(model, id, best));
         footprints.push_back(footprintOf(id, coarse.back()));
     }
     const FootprintIndex index(footprints, o.buffer);
@@ -201,7 +214,7 @@ Manifest planCity(const PlanOptions& o) {
         total += tile.size();
         used += tileUsed;
         nlohmann::json tj = {{"file", s}, {"points", tile.size()}, {"assigned", tileUsed}, {"seconds", secondsSince(tt)}};
-        if (tileUsed == 0) tj["note"] = "no point within " + std::to_string(o.buffer) + " m of any selected building: the tile does not overlap the model";
+        if (tileUsed == 0) tj["note"] = "no point within " + metres(o.buffer) + " m of any selected building: the tile does not overlap the model";
         tiles.push_back(std::move(tj));
     }
 
@@ -224,7 +237,7 @@ Manifest planCity(const PlanOptions& o) {
         if (n < o.minPoints) {
             m.skipped.push_back({{"id", ids[b]},
                                  {"points", n},
-                                 {"reason", n == 0 ? "no scan point within " + std::to_string(o.buffer) + " m of its footprint"
+                                 {"reason", n == 0 ? "no scan point within " + metres(o.buffer) + " m of its footprint"
                                                    : std::to_string(n) + " scan points within the buffer, fewer than --min-points " + std::to_string(o.minPoints)}});
             continue;
         }
