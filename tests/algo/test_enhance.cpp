@@ -10,6 +10,7 @@
 #include "algo/template_actions.h"
 #include "io/mesh_io.h"
 #include "io/offc_io.h"
+#include "io/point_cloud_io.h"
 #include "model/actions/action_progress.h"
 #include "model/actions/action_registry.h"
 #include "model/error.h"
@@ -65,18 +66,26 @@ std::vector<CodedPlanarMesh> templates() {
 
 void installIo() { installTemplateFileIo({[](const std::string& p) { return readCodedMesh(p); }, [](const std::string& p, const Mesh& m) { writeMesh(p, m); }}); }
 
-// A session holding the synthetic scan and its coarse model as layers.
-Session scanSession() {
+// A session holding the synthetic scan and its coarse model as layers. With `dir`, the layers are
+// also written there and name their files, as layers the studio opened do (a project can only
+// refer to a layer by its file: saveProject refuses layers that have none).
+Session scanSession(const std::string& dir = "") {
     Session s;
     ScanLayer cloud;
     cloud.id = s.document().scans().allocateId();
     cloud.name = "grid_scan.ply";
     cloud.cloud = std::make_shared<const PointCloud>(scan().scan.cloud);
-    s.document().scans().add(std::move(cloud));
     ScanLayer mesh;
     mesh.id = s.document().scans().allocateId();
     mesh.name = "grid_coarse.obj";
     mesh.mesh = std::make_shared<const Mesh>(scan().coarse);
+    if (!dir.empty()) {
+        cloud.sourcePath = dir + "/" + cloud.name;
+        mesh.sourcePath = dir + "/" + mesh.name;
+        writePointCloud(cloud.sourcePath, *cloud.cloud);
+        writeMesh(mesh.sourcePath, *mesh.mesh);
+    }
+    s.document().scans().add(std::move(cloud));
     s.document().scans().add(std::move(mesh));
     return s;
 }
@@ -216,7 +225,7 @@ TEST(TemplateActions, EnhanceIsOneStepAndSavesASelfContainedProject) {
     TempDir dir;
     for (const auto& t : templates()) writeCodedMesh(dir.file(t.name + ".offc"), t);
     const ActionRegistry reg = makeStandardActions();
-    Session s = scanSession();
+    Session s = scanSession(dir.path().string());
     s.setProjectPath(dir.file("e.fenestra"));
     const std::string empty = canonicalDump(s.document());
     reg.run(s, "enhance", args(dir.path().string(), {}, {{"out", "e.ply"}, {"templates", "window.offc,wide.offc"}}));

@@ -137,7 +137,9 @@ TEST(KillSafety, ConvertAndExportOutputsAreCompleteOrAbsent) {
             reference.push_back(readFile(o));
         }
         Tally t;
-        for (int i = 0; i < 16; ++i) {
+        // Under load (ctest -j, CI) a process may finish before its kill lands: keep killing, within a
+        // bound, until enough kills landed, so the counts below do not depend on the machine's load.
+        for (int i = 0; i < 64 && (t.kills < 12 || t.insideWrite < 6); ++i) {
             fs::remove_all(dir.file("out"));
             fs::create_directories(dir.file("out"));
             const long delay = static_cast<long>(rng() % static_cast<unsigned>(writeUs * 3 / 2));
