@@ -19,6 +19,7 @@ struct CityArgs {
     std::string jobDir, out;
     int parallel = 1, index = -1;
     bool json = false, noProgress = false, slurm = false, wait = false;
+    double jobTimeout = 0.0;
     std::string partition, time;
 };
 
@@ -41,7 +42,7 @@ RunFunction setup(CLI::App& sub) {
     sub.require_subcommand(1);
     CLI::App* plan = sub.add_subcommand("plan", "Assign each building its scan points and write one job per building");
     plan->add_option("model", a->plan.model, "City model (CityJSON, CityJSONSeq, CityGML)")->required();
-    plan->add_option("--scans", a->plan.scans, "Scan tiles: files or folders (LAS, LAZ, PLY, XYZ, PCD), comma-separated or repeated")->required()->delimiter(',');
+    plan->add_option("--scans", a->plan.scans, "Scan tiles: files or folders (LAS, LAZ, PLY, XYZ, PCD), comma-separated or repeated; none: every building passes through")->delimiter(',');
     plan->add_option("--out", a->jobDir, "Job directory to write")->required();
     plan->add_option("--buffer", a->plan.buffer, "Metres around each footprint and height range (default 3)")->check(CLI::NonNegativeNumber);
     plan->add_option("--buildings", a->buildings, "Comma-separated building ids (default: all)");
@@ -56,6 +57,7 @@ RunFunction setup(CLI::App& sub) {
     run->add_option("jobdir", a->jobDir)->required();
     run->add_option("-j,--jobs", a->parallel, "Jobs at once (default 1)")->check(CLI::Range(1, 256));
     run->add_flag("--no-progress", a->noProgress, "No progress bar");
+    run->add_option("--job-timeout", a->jobTimeout, "Kill a job that runs longer than this many seconds and record it failed")->check(CLI::NonNegativeNumber);
     run->add_flag("--json", a->json, "Print the final counts as JSON on the last line");
     CLI::App* job = sub.add_subcommand("job", "Run one job (what every runner calls)");
     job->add_option("jobdir", a->jobDir)->required();
@@ -90,7 +92,7 @@ RunFunction setup(CLI::App& sub) {
             return 0;
         }
         if (run->parsed()) {
-            const city::StatusCounts c = city::runLocal(a->jobDir, {a->parallel, !a->noProgress, true});
+            const city::StatusCounts c = city::runLocal(a->jobDir, {a->parallel, !a->noProgress, true, a->jobTimeout});
             std::cout << c.done << " done, " << c.failed << " failed, " << c.pending << " pending\n";
             if (a->json) std::cout << c.toJson().dump() << "\n";
             return c.failed > 0 ? 1 : 0;

@@ -300,3 +300,65 @@ TEST_F(CityStreet, SlurmJobArrayMergesToTheLocalRunnersModel) {
 }
 
 }  // namespace
+
+namespace {
+
+// Real tiles (../shared/data/citymodels; skipped when absent).
+const std::string kCityModels = std::string(FENESTRA_SHARED_DATA) + "/citymodels";
+
+// The NRW LoD2 tile has no scan: every one of its 83 buildings passes through, and the merged model
+// is exactly what converting the input gives (same reader and writer, nothing added).
+TEST(CityRealData, NrwTileWithoutScansPassesEveryBuildingThroughUnchanged) {
+    const std::string nrw = kCityModels + "/citygml-de/nrw_LoD2_32_280_5657_1_NW.citygml2.gml";
+    if (!fs::exists(nrw)) GTEST_SKIP() << "shared data absent: " << nrw;
+    TempDir t;
+    auto r = runCli("city plan " + nrw + " --templates " + kSource + "/assets/templates/sample_window.offc --out " + t.file("jobs"));
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    const nlohmann::json m = readJson(t.file("jobs/manifest.json"));
+    EXPECT_EQ(m.at("jobs").size(), 0u);
+    ASSERT_EQ(m.at("skipped").size(), 83u);
+    EXPECT_EQ(m.at("skipped").at(0).at("reason"), "the plan was given no scan");
+    r = runCli("city merge " + t.file("jobs") + " --out " + t.file("merged.city.json") + " --json");
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_EQ(lastJson(r).at("counts"), (nlohmann::json{{"passed", 83}}));
+    ASSERT_EQ(runCli("convert " + nrw + " " + t.file("converted.city.json")).exitCode, 0);
+    const nlohmann::json merged = readJson(t.file("merged.city.json")), converted = readJson(t.file("converted.city.json"));
+    EXPECT_EQ(merged.at("CityObjects").size(), 133u);  // 83 Buildings + 50 BuildingParts
+    EXPECT_EQ(merged, converted);
+}
+
+// The 3D BAG Delft tile with the AHN3 airborne crops: the run finishes, and every building has a
+// state with a reason (airborne points are sparse on façades: none of these is enhanced). A few of
+// its jobs crash (SIGSEGV) or do not end within 20 minutes inside the enhance pipeline — found here,
+// not yet fixed: the runner records them failed with the signal or the --job-timeout, and the rest
+// of the city goes on.
+TEST(CityRealData, DelftTileWithAirborneLazFinishesAndGivesEveryBuildingAReason) {
+    const std::string model = kCityModels + "/3dbag/3dbag_v210908_tile5908_delft_99bldg.v2.city.json";
+    const std::string scans = kCityModels + "/pointclouds";
+    if (!fs::exists(model) || !fs::exists(scans)) GTEST_SKIP() << "shared data absent: " << model;
+    TempDir t;
+    auto r = runCli("city plan " + model + " --scans " + scans + " --templates " + kSource + "/assets/templates/sample_window.offc --out " +
+                    t.file("jobs"));
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    const nlohmann::json m = readJson(t.file("jobs/manifest.json"));
+    EXPECT_EQ(m.at("plan").at("points_read"), 848942);  // 640,510 + 208,432 AHN3 points
+    EXPECT_EQ(m.at("jobs").size() + m.at("skipped").size(), 99u);
+    r = runCli("city run " + t.file("jobs") + " -j 2 --no-progress --json --job-timeout 20");
+    const nlohmann::json counts = lastJson(r);
+    EXPECT_EQ(counts.at("done").get<int>() + counts.at("failed").get<int>(), static_cast<int>(m.at("jobs").size())) << r.output;
+    EXPECT_EQ(counts.at("pending"), 0);
+    r = runCli("city merge " + t.file("jobs") + " --out " + t.file("merged.city.json") + " --json");
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    const nlohmann::json report = lastJson(r);
+    ASSERT_EQ(report.at("buildings").size(), 99u);
+    for (const auto& b : report.at("buildings")) {
+        EXPECT_TRUE(b.at("state") == "enhanced" || b.at("state") == "passed" || b.at("state") == "failed") << b.dump();
+        if (b.at("state") != "enhanced") EXPECT_FALSE(b.value("reason", std::string()).empty()) << b.dump();
+        if (b.at("state") == "failed") {
+            const std::string why = b.at("reason").get<std::string>();
+            EXPECT_TRUE(why.find("timed out after 20 s") != std::string::npos || why.find("killed by signal") != std::string::npos) << b.dump();
+        }
+    }
+}
+
+}  // namespace

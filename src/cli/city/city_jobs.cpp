@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
@@ -237,7 +238,8 @@ Manifest planCity(const PlanOptions& o) {
         if (n < o.minPoints) {
             m.skipped.push_back({{"id", ids[b]},
                                  {"points", n},
-                                 {"reason", n == 0 ? "no scan point within " + metres(o.buffer) + " m of its footprint"
+                                 {"reason", m.scans.empty() ? std::string("the plan was given no scan")
+                                            : n == 0           ? "no scan point within " + metres(o.buffer) + " m of its footprint"
                                                    : std::to_string(n) + " scan points within the buffer, fewer than --min-points " + std::to_string(o.minPoints)}});
             continue;
         }
@@ -381,6 +383,7 @@ StatusCounts runLocal(const std::string& jobDir, const RunOptions& o) {
     const auto t0 = Clock::now();
     std::map<pid_t, std::pair<const JobSpec*, Clock::time_point>> running;
     nlohmann::json processes = nlohmann::json::array();
+    std::set<pid_t> timedOut;
     std::size_t next = 0;
     int finished = 0, failed = 0;
     auto report = [&](bool final) {
@@ -406,8 +409,15 @@ StatusCounts runLocal(const std::string& jobDir, const RunOptions& o) {
         }
         int status = 0;
         struct rusage usage {};
-        const pid_t pid = ::wait4(-1, &status, 0, &usage);
+        const pid_t pid = ::wait4(-1, &status, o.jobTimeout > 0 ? WNOHANG : 0, &usage);
         if (pid < 0) break;
+        if (pid == 0) {
+            // A job past its time limit is killed (a hang on odd data must not stall the city).
+            for (const auto& [child, info] : running)
+                if (secondsSince(info.second) > o.jobTimeout && timedOut.insert(child).second) ::kill(child, SIGKILL);
+            std::this_thread::sleep_for(std::chrono::milliseconds(50));
+            continue;
+        }
         const auto it = running.find(pid);
         if (it == running.end()) continue;
         const JobSpec* job = it->second.first;
@@ -420,9 +430,10 @@ StatusCounts runLocal(const std::string& jobDir, const RunOptions& o) {
         // The job records its own failure; a job killed by a signal could not, so record it here.
         if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
             ++failed;
-            if (jobStatus(jobDir, *job).state != JobState::Failed) {
-                const std::string why = WIFSIGNALED(status) ? "killed by signal " + std::to_string(WTERMSIG(status))
-                                                            : "exited with code " + std::to_string(WEXITSTATUS(status));
+            if (timedOut.count(pid) || jobStatus(jobDir, *job).state != JobState::Failed) {
+                const std::string why = timedOut.count(pid) ? "timed out after " + metres(o.jobTimeout) + " s (--job-timeout) and was killed"
+                                        : WIFSIGNALED(status) ? "killed by signal " + std::to_string(WTERMSIG(status))
+                                                              : "exited with code " + std::to_string(WEXITSTATUS(status));
                 writeJobJson(jobDir, job->folder() + "/failed.json", {{"index", job->index}, {"message", why + " (log: " + job->folder() + "/log.txt)"}});
                 std::error_code ec;
                 fs::remove(jobPath(jobDir, job->folder() + "/running.json"), ec);

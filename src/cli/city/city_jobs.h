@@ -44,6 +44,7 @@ struct RunOptions {
     int parallel = 1;
     bool progress = true;     // a progress bar with ETA on stderr
     bool retryFailed = true;  // failed jobs run again (finished ones are always skipped)
+    double jobTimeout = 0.0;  // seconds; a job running longer is killed and recorded failed (0: no limit)
 };
 /// Returns the counts after the run.
 StatusCounts runLocal(const std::string& jobDir, const RunOptions& options);
