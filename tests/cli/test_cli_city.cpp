@@ -11,7 +11,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -265,7 +267,7 @@ TEST_F(CityStreet, ABuildingWithoutPointsAndATileOffTheModelAreReported) {
     EXPECT_EQ(states.at(m.at("skipped").at(0).at("id").get<std::string>()), "passed");
 }
 
-// The same street on a one-node Slurm cluster merges to the local runner's model.
+// A 12-building street on a one-node Slurm cluster merges to the local runner's model.
 TEST_F(CityStreet, SlurmJobArrayMergesToTheLocalRunnersModel) {
     ASSERT_EQ(s_synth.exitCode, 0) << s_synth.output;
     const bool required = std::getenv("FENESTRA_REQUIRE_SLURM") && std::string(std::getenv("FENESTRA_REQUIRE_SLURM")) == "1";
@@ -279,9 +281,17 @@ TEST_F(CityStreet, SlurmJobArrayMergesToTheLocalRunnersModel) {
     ASSERT_EQ(std::system((script + " start " + cluster + " > " + t.file("slurm-start.log") + " 2>&1").c_str()), 0)
         << std::ifstream(t.file("slurm-start.log")).rdbuf();
     ::setenv("SLURM_CONF", (cluster + "/slurm.conf").c_str(), 1);
+    // A street of 12 buildings of its own (fewer points each: the cluster's scheduling is what is tested).
+    const std::string street12 = t.file("street12");
+    auto synth = runCli("synth --street 12 --points 20000 --seed 5 --out-dir " + street12);
+    ASSERT_EQ(synth.exitCode, 0) << synth.output;
     const std::string local = t.file("local"), slurm = t.file("slurmjobs");
-    plan(local);
-    plan(slurm);
+    for (const std::string& jobs : {local, slurm}) {
+        const auto p = runCli("city plan " + street12 + "/street.city.json --scans " + street12 + "/scans --templates " + templatesOf(street12) +
+                              " --min-points 500 --out " + jobs);
+        ASSERT_EQ(p.exitCode, 0) << p.output;
+        ASSERT_EQ(readJson(jobs + "/manifest.json").at("jobs").size(), 12u) << p.output;
+    }
     auto r = runCli("city run " + local + " -j 2 --no-progress");
     EXPECT_EQ(r.exitCode, 0) << r.output;
     r = runCli("city submit " + slurm + " --slurm --wait");
@@ -290,7 +300,7 @@ TEST_F(CityStreet, SlurmJobArrayMergesToTheLocalRunnersModel) {
     EXPECT_EQ(stopped, 0);
     EXPECT_NE(r.output.find("submitted Slurm job array"), std::string::npos) << r.output;
     r = runCli("city status " + slurm + " --json");
-    EXPECT_EQ(lastJson(r), (nlohmann::json{{"done", 4}, {"failed", 0}, {"pending", 0}, {"running", 0}})) << r.output;
+    EXPECT_EQ(lastJson(r), (nlohmann::json{{"done", 12}, {"failed", 0}, {"pending", 0}, {"running", 0}})) << r.output;
     ASSERT_EQ(runCli("city merge " + local + " --out " + t.file("local.city.json")).exitCode, 0);
     ASSERT_EQ(runCli("city merge " + slurm + " --out " + t.file("slurm.city.json")).exitCode, 0);
     const nlohmann::json a = readJson(t.file("local.city.json")), b = readJson(t.file("slurm.city.json"));
@@ -359,6 +369,62 @@ TEST(CityRealData, DelftTileWithAirborneLazFinishesAndGivesEveryBuildingAReason)
             EXPECT_TRUE(why.find("timed out after 20 s") != std::string::npos || why.find("killed by signal") != std::string::npos) << b.dump();
         }
     }
+}
+
+}  // namespace
+
+namespace {
+
+// A minimal LAS 1.2 file (format 0, `n` points at (x, y, z) + i·(0.1, 0, 0)) whose GeoTIFF key
+// directory VLR names the projected CRS `epsg`, written byte by byte as the LAS 1.2 spec lays it out.
+void writeLasWithCrs(const std::string& path, int epsg, double x, double y, double z, int n) {
+    std::string h(227, '\0');
+    auto put = [](std::string& s, std::size_t at, const void* v, std::size_t len) { std::memcpy(s.data() + at, v, len); };
+    auto u8 = [&](std::string& s, std::size_t at, std::uint8_t v) { put(s, at, &v, 1); };
+    auto u16 = [&](std::string& s, std::size_t at, std::uint16_t v) { put(s, at, &v, 2); };
+    auto u32 = [&](std::string& s, std::size_t at, std::uint32_t v) { put(s, at, &v, 4); };
+    auto f64 = [&](std::string& s, std::size_t at, double v) { put(s, at, &v, 8); };
+    put(h, 0, "LASF", 4);
+    u8(h, 24, 1);
+    u8(h, 25, 2);
+    u16(h, 94, 227);
+    std::string vlr(54 + 16, '\0');
+    put(vlr, 2, "LASF_Projection", 15);
+    u16(vlr, 18, 34735);
+    u16(vlr, 20, 16);
+    const std::uint16_t keys[8] = {1, 1, 0, 1, 3072, 0, 1, static_cast<std::uint16_t>(epsg)};
+    put(vlr, 54, keys, 16);
+    u32(h, 96, static_cast<std::uint32_t>(227 + vlr.size()));
+    u32(h, 100, 1);
+    u8(h, 104, 0);
+    u16(h, 105, 20);
+    u32(h, 107, static_cast<std::uint32_t>(n));
+    u32(h, 111, static_cast<std::uint32_t>(n));
+    for (int k = 0; k < 3; ++k) f64(h, 131 + 8 * k, 0.001);
+    f64(h, 155, x), f64(h, 163, y), f64(h, 171, z);
+    f64(h, 179, x + 0.1 * n), f64(h, 187, x), f64(h, 195, y), f64(h, 203, y), f64(h, 211, z), f64(h, 219, z);
+    std::string points(20 * static_cast<std::size_t>(n), '\0');
+    for (int i = 0; i < n; ++i) u32(points, 20 * static_cast<std::size_t>(i), static_cast<std::uint32_t>(100 * i));  // X = 0.1 m · i
+    std::ofstream(path, std::ios::binary) << h << vlr << points;
+}
+
+// A scan in another CRS than the model is refused naming both; --assume-crs overrides the check.
+TEST_F(CityStreet, AScanInAnotherCrsIsRefusedNamingBoth) {
+    ASSERT_EQ(s_synth.exitCode, 0) << s_synth.output;
+    TempDir t;
+    writeLasWithCrs(t.file("utm.las"), 25832, 85000.0, 445990.0, 5.0, 10);
+    const std::string args = "city plan " + street() + "/street.city.json --scans " + t.file("utm.las") + " --templates " + templatesOf(street());
+    auto r = runCli(args + " --out " + t.file("j1"));
+    EXPECT_EQ(r.exitCode, 2) << r.output;
+    EXPECT_NE(r.output.find("EPSG:25832"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("7415"), std::string::npos) << r.output;  // the model names it as an OGC URL
+    EXPECT_FALSE(fs::exists(t.file("j1/manifest.json")));
+    // The same file naming the model's horizontal CRS (7415 = 28992 + NAP) is accepted.
+    writeLasWithCrs(t.file("rd.las"), 28992, 85000.0, 445990.0, 5.0, 10);
+    r = runCli("city plan " + street() + "/street.city.json --scans " + t.file("rd.las") + " --templates " + templatesOf(street()) + " --out " + t.file("j2"));
+    EXPECT_EQ(r.exitCode, 0) << r.output;
+    r = runCli(args + " --assume-crs EPSG:28992 --out " + t.file("j3"));
+    EXPECT_EQ(r.exitCode, 0) << r.output;
 }
 
 }  // namespace
