@@ -423,6 +423,9 @@ TEST_F(CityStreet, AScanInAnotherCrsIsRefusedNamingBoth) {
     writeLasWithCrs(t.file("rd.las"), 28992, 85000.0, 445990.0, 5.0, 10);
     r = runCli("city plan " + street() + "/street.city.json --scans " + t.file("rd.las") + " --templates " + templatesOf(street()) + " --out " + t.file("j2"));
     EXPECT_EQ(r.exitCode, 0) << r.output;
+    // Its points lie 10 m in front of the street (the buffer is 3 m): the header's bounds say so, and
+    // the tile is not decoded at all.
+    EXPECT_NE(r.output.find("rd.las: its header's bounds meet no selected building (within 3 m): not decoded"), std::string::npos) << r.output;
     r = runCli(args + " --assume-crs EPSG:28992 --out " + t.file("j3"));
     EXPECT_EQ(r.exitCode, 0) << r.output;
 }

@@ -135,6 +135,22 @@ int lasEpsg(const std::string& path) {
     return code;
 }
 
+// The bounding box a LAS/LAZ header states (bytes 179–226, the same in LAS 1.0–1.4), so a tile
+// that meets no building is never decoded. False when the file is not LAS or the box is unusable.
+bool lasBounds(const std::string& path, glm::dvec3& lo, glm::dvec3& hi) {
+    FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) return false;
+    unsigned char h[227];
+    const bool ok = std::fread(h, 1, sizeof h, f) == sizeof h && std::memcmp(h, "LASF", 4) == 0;
+    std::fclose(f);
+    if (!ok) return false;
+    double v[6];  // max x, min x, max y, min y, max z, min z
+    std::memcpy(v, h + 179, sizeof v);
+    hi = {v[0], v[2], v[4]};
+    lo = {v[1], v[3], v[5]};
+    return std::isfinite(lo.x + lo.y + lo.z + hi.x + hi.y + hi.z) && lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z;
+}
+
 struct BuildingPoints {
     PointCloud cloud;
     bool originSet = false;
@@ -196,6 +212,13 @@ Manifest planCity(const PlanOptions& o) {
     std::vector<std::uint32_t> hits;
     for (const std::string& s : m.scans) {
         const auto tt = Clock::now();
+        const std::string ext = lowerExtension(s);
+        glm::dvec3 lo, hi;
+        if ((ext == "las" || ext == "laz") && lasBounds(s, lo, hi) && !index.overlapsBox(lo, hi)) {
+            tiles.push_back({{"file", s}, {"points", 0}, {"assigned", 0}, {"seconds", secondsSince(tt)},
+                             {"note", "its header's bounds meet no selected building (within " + metres(o.buffer) + " m): not decoded"}});
+            continue;
+        }
         const PointCloud tile = readPointCloud(s);
         std::size_t tileUsed = 0;
         for (std::size_t i = 0; i < tile.size(); ++i) {
