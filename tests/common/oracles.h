@@ -6,14 +6,13 @@
 // when it is not installed — unless FENESTRA_REQUIRE_ORACLES=1 (scripts/test.sh, so CI), where a
 // missing oracle fails the test: CI can never pass by skipping a check.
 
-#include <array>
-#include <cstdio>
+#include "common/run_command.h"
+
+#include <gtest/gtest.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <string>
-#include <sys/wait.h>
-
-#include <gtest/gtest.h>
 
 namespace fenestra::test {
 
@@ -26,23 +25,10 @@ inline bool oraclesRequired() {
     return v && std::string(v) == "1";
 }
 
-struct OracleResult {
-    int exitCode = -1;
-    std::string output;  // stdout and stderr together
-};
+using OracleResult = CommandResult;
 
 /// Runs a shell command (an oracle's CLI) and captures its exit code and output.
-inline OracleResult runOracle(const std::string& command) {
-    OracleResult r;
-    FILE* p = ::popen((command + " 2>&1").c_str(), "r");
-    if (!p) return r;
-    std::array<char, 4096> buf{};
-    std::size_t n = 0;
-    while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-    const int status = ::pclose(p);
-    r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
-}
+inline OracleResult runOracle(const std::string& command) { return runCommand(command); }
 
 }  // namespace fenestra::test
 
