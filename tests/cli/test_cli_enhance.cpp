@@ -5,11 +5,13 @@
 // one-line messages for bad input.
 
 #include "cli/cli_runner.h"
+#include "common/obj_reader.h"
 #include "common/temp_dir.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -34,28 +36,7 @@ void writeRect(const std::string& path, double w, double h, const std::string& c
     std::ofstream(path) << "OFFC\n4 1 4\n0 0 0\n" << w << " 0 0\n" << w << " " << h << " 0\n0 " << h << " 0\n4 0 1 2 3 \"" << code << "\"\n";
 }
 
-struct Obj {
-    std::size_t vertices = 0;
-    std::vector<std::vector<std::uint32_t>> faces;
-};
-
-Obj readObj(const std::string& path) {
-    Obj o;
-    std::ifstream in(path);
-    std::string line;
-    while (std::getline(in, line)) {
-        std::istringstream s(line);
-        std::string tag;
-        s >> tag;
-        if (tag == "v") ++o.vertices;
-        if (tag != "f") continue;
-        std::vector<std::uint32_t> f;
-        std::string item;
-        while (s >> item) f.push_back(static_cast<std::uint32_t>(std::stoul(item.substr(0, item.find('/')))) - 1);
-        o.faces.push_back(std::move(f));
-    }
-    return o;
-}
+using Obj = fenestra::test::ObjFile<std::array<double, 3>>;
 
 // Closed and consistently oriented: every directed edge appears once and its reverse once.
 std::pair<std::size_t, std::size_t> openAndMisoriented(const Obj& o) {
@@ -113,7 +94,7 @@ TEST(CliEnhance, SampleScanGivesAClosedDetailedMeshAndAReport) {
     EXPECT_NEAR(je["mesh"]["volume"].get<double>(), j["mesh"]["volume"].get<double>(), 1e-6 * j["mesh"]["volume"].get<double>());
     EXPECT_TRUE(je["mesh"]["ok"].get<bool>());
 
-    const Obj obj = readObj(d.file("detailed.obj"));
+    const Obj obj = fenestra::test::readObj<std::array<double, 3>>(d.file("detailed.obj"));
     ASSERT_GT(obj.faces.size(), 6u) << "more than the coarse box";
     const auto [open, mis] = openAndMisoriented(obj);
     EXPECT_EQ(open, 0u) << "closed";

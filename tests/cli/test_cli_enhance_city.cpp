@@ -8,6 +8,7 @@
 // 12 bldg:Window openings and passes xmllint / the Khronos glTF-Validator.
 
 #include "cli/cli_runner.h"
+#include "common/obj_reader.h"
 #include "common/oracles.h"
 #include "common/temp_dir.h"
 
@@ -54,32 +55,7 @@ void writeRect(const std::string& path, double w, double h, const std::string& c
     std::ofstream(path) << "OFFC\n4 1 4\n0 0 0\n" << w << " 0 0\n" << w << " " << h << " 0\n0 " << h << " 0\n4 0 1 2 3 \"" << code << "\"\n";
 }
 
-struct Obj {
-    std::vector<V3> vertices;
-    std::vector<std::vector<int>> faces;
-};
-
-Obj readObj(const std::string& path) {
-    Obj o;
-    std::ifstream in(path);
-    std::string line;
-    while (std::getline(in, line)) {
-        std::istringstream s(line);
-        std::string tag;
-        s >> tag;
-        if (tag == "v") {
-            V3 v;
-            s >> v.x >> v.y >> v.z;
-            o.vertices.push_back(v);
-        } else if (tag == "f") {
-            std::vector<int> f;
-            std::string item;
-            while (s >> item) f.push_back(std::stoi(item.substr(0, item.find('/'))) - 1);
-            o.faces.push_back(std::move(f));
-        }
-    }
-    return o;
-}
+using Obj = fenestra::test::ObjFile<V3>;
 
 V3 newell(const std::vector<V3>& ring) {
     V3 n;
@@ -96,7 +72,7 @@ json solidOf(const Obj& obj, json& vertices, double scale) {
     for (const auto& f : obj.faces) {
         json ring = json::array();
         std::vector<V3> pts;
-        for (int i : f) {
+        for (std::uint32_t i : f) {
             ring.push_back(base + i);
             pts.push_back(obj.vertices[static_cast<std::size_t>(i)]);
         }
@@ -161,7 +137,7 @@ TEST(CliEnhanceCity, SyntheticBuildingAsCityJsonGetsExactlyItsWindowsAsWindowSur
     ASSERT_EQ(wall["doors"].size(), 0u);
 
     // The tile: the scanned building and a neighbour 40 m away (not in the scan), EPSG:7415.
-    const Obj coarse = readObj(d.file("synth/coarse.obj"));
+    const Obj coarse = fenestra::test::readObj<V3>(d.file("synth/coarse.obj"));
     ASSERT_EQ(coarse.faces.size(), 6u);
     Obj neighbour = coarse;
     for (V3& v : neighbour.vertices) v.x += 40.0;
