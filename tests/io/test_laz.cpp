@@ -411,7 +411,8 @@ TEST(LazDamage, TruncationAtManyOffsetsGivesErrorsOrTheCompletePrefix) {
             // Opened: what is listed must decode to exactly the original records.
             const std::vector<uint8_t> got = r.decodeAll(2);
             ASSERT_EQ(got.size(), r.readablePoints() * len);
-            ASSERT_EQ(std::memcmp(got.data(), s.records.data(), got.size()), 0) << "cut at " << cut;
+            // memcmp is undefined for the null data() of an empty vector (UBSan), even with size 0.
+            ASSERT_TRUE(got.empty() || std::memcmp(got.data(), s.records.data(), got.size()) == 0) << "cut at " << cut;
             if (r.readablePoints() < 10000) {
                 ++partial;
                 EXPECT_NE(r.damage().find(" of 10000 points readable"), std::string::npos) << r.damage();
