@@ -6,6 +6,8 @@ foreach(src ${BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE fenestra_algo fenestra_io fenestra_model benchmark::benchmark)
+  # tests/scenes/: the buildings and labelled scans the tests and the benchmarks share.
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
     FENESTRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FENESTRA_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")

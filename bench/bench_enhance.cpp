@@ -17,7 +17,8 @@
 #include "algo/lidar/enhance_pipeline.h"
 #include "algo/synth/building_spec.h"
 #include "algo/synth/ground_truth.h"
-#include "bench_scenes.h"
+#include "bench_timing.h"
+#include "scenes/lidar_scenes.h"
 
 #include <chrono>
 #include <cstdio>
@@ -26,6 +27,7 @@
 
 using namespace fenestra;
 using namespace fenestra::bench;
+using namespace fenestra::scenes;
 
 namespace {
 

@@ -22,6 +22,7 @@
 #include "algo/lidar/template_fitting.h"
 #include "algo/synth/building_spec.h"
 #include "algo/synth/ground_truth.h"
+#include "scenes/lidar_scenes.h"
 
 #include <nlohmann/json.hpp>
 
@@ -37,37 +38,13 @@
 
 using namespace fenestra;
 using namespace fenestra::lidar;
+using fenestra::scenes::kTypedWindows;
+using fenestra::scenes::typedBuilding;
+using fenestra::scenes::WindowType;
 
 namespace {
 
-struct WindowType {
-    const char* name;
-    double width, height;
-};
-const WindowType kTypes[] = {{"A", 1.2, 1.6}, {"B", 2.0, 1.6}, {"C", 1.2, 2.2}};
-const int kPattern[] = {0, 1, 0, 2, 0, 1};
 const std::vector<FaceCode> kRecess = {{SculptOp::Difference, 0.25, 0.0, SculptDirection::Into}};
-
-synth::BuildingSpec typedBuilding() {
-    synth::BuildingSpec b;
-    b.name = "typed";
-    b.width = 24.0;
-    b.depth = 12.0;
-    b.floorHeights = {3.2, 3.2, 3.2, 3.2, 3.2};
-    b.parapet = 0.0;
-    for (int f = 0; f < 5; ++f)
-        for (int c = 0; c < 6; ++c) {
-            const WindowType& t = kTypes[kPattern[c]];
-            synth::Opening o;
-            o.u = 4.0 * c + 2.0 - 0.5 * t.width;
-            o.v = 3.2 * f + 1.6 - 0.5 * t.height;
-            o.width = t.width;
-            o.height = t.height;
-            o.depth = 0.25;
-            b.walls[0].windows.push_back(o);
-        }
-    return b;
-}
 
 std::vector<CodedPlanarMesh> variantsOf(const WindowType& t) {
     const CodedPlanarMesh m = rectangleTemplate(t.name, t.width, t.height, kRecess);
@@ -86,14 +63,14 @@ std::vector<CodedPlanarMesh> variantsOf(const WindowType& t) {
 
 std::vector<CodedPlanarMesh> trueLibrary() {
     std::vector<CodedPlanarMesh> ts;
-    for (const WindowType& t : kTypes) ts.push_back(rectangleTemplate(t.name, t.width, t.height, kRecess));
+    for (const WindowType& t : kTypedWindows) ts.push_back(rectangleTemplate(t.name, t.width, t.height, kRecess));
     return ts;
 }
 
 // Index 0..2 are the true templates, as in trueLibrary().
 std::vector<CodedPlanarMesh> fullLibrary() {
     std::vector<CodedPlanarMesh> ts = trueLibrary();
-    for (const WindowType& t : kTypes) {
+    for (const WindowType& t : kTypedWindows) {
         auto v = variantsOf(t);
         ts.insert(ts.end(), v.begin() + 1, v.end());
     }
@@ -348,7 +325,7 @@ int main(int argc, char** argv) {
     std::printf("\nEq. 9 average RMSE (metres) of type A's 13 variants, each fitted alone to the 10 type-A windows, against the\n"
                 "sigma = 0 boundary clusters; per-point EF, lambda %.2f. Paper (Fig. 22, true template, units not stated) beside.\n",
                 lambda);
-    const std::vector<CodedPlanarMesh> va = variantsOf(kTypes[0]);
+    const std::vector<CodedPlanarMesh> va = variantsOf(kTypedWindows[0]);
     for (bool grown : {false, true}) {
     std::printf("%s\n", grown ? "d(s) to the outline grown by half the point spacing (where boundary points lie on average):"
                                : "d(s) to the template's hole outline (Eq. 9 as written):");

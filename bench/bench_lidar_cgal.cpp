@@ -17,7 +17,8 @@
 #include "algo/synth/building_spec.h"
 #include "algo/synth/ground_truth.h"
 #include "io/point_cloud_io.h"
-#include "bench_scenes.h"
+#include "bench_timing.h"
+#include "scenes/lidar_scenes.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Shape_detection/Efficient_RANSAC.h>
@@ -43,6 +44,7 @@
 
 using namespace fenestra;
 using namespace fenestra::bench;
+using namespace fenestra::scenes;
 
 namespace {
 
@@ -235,13 +237,13 @@ int main(int argc, char** argv) {
         full = full || std::strcmp(argv[i], "--full") == 0;
     }
     std::vector<LabelledScan> scans;
-    scans.push_back(synthetic("synth 150k s=0.05", 150000, 0.05, synth::OccluderPreset::None));
-    scans.push_back(synthetic("synth 410k paper occl", 410000, 0.02, synth::OccluderPreset::Paper));
-    if (!quick) scans.push_back(synthetic("synth 4.7M paper occl", 4700000, 0.02, synth::OccluderPreset::Paper));
+    scans.push_back(syntheticLabelledScan("synth 150k s=0.05", 150000, 0.05, synth::OccluderPreset::None));
+    scans.push_back(syntheticLabelledScan("synth 410k paper occl", 410000, 0.02, synth::OccluderPreset::Paper));
+    if (!quick) scans.push_back(syntheticLabelledScan("synth 4.7M paper occl", 4700000, 0.02, synth::OccluderPreset::Paper));
     for (const char* b : {"building_1", "building_2"}) {
         LabelledScan l;
         l.name = std::string("NUIST ") + b;
-        if (nuist(std::filesystem::path(FENESTRA_SHARED_DATA) / "nuist" / b / "facade_1", l)) scans.push_back(std::move(l));
+        if (nuistLabelledScan(std::filesystem::path(FENESTRA_SHARED_DATA) / "nuist" / b / "facade_1", l)) scans.push_back(std::move(l));
     }
     std::printf("%-22s %9s %-24s | %8s %8s %9s %10s | %9s %5s\n", "scan", "points", "method", "recall", "purity", "normal", "offset", "ms",
                 "segs");

@@ -18,7 +18,8 @@
 #include "algo/lidar/lidar_pipeline.h"
 #include "algo/synth/building_spec.h"
 #include "algo/synth/ground_truth.h"
-#include "bench_scenes.h"
+#include "bench_timing.h"
+#include "scenes/lidar_scenes.h"
 #include "io/mesh_io.h"
 #include "io/offc_io.h"
 #include "io/point_cloud_io.h"
@@ -34,6 +35,7 @@
 using namespace fenestra;
 using namespace fenestra::lidar;
 using namespace fenestra::bench;
+using namespace fenestra::scenes;
 
 namespace {
 

@@ -17,6 +17,7 @@
 #include "model/project_file.h"
 
 #include "common/temp_dir.h"
+#include "scenes/lidar_scenes.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -30,20 +31,7 @@ using fenestra::test::TempDir;
 
 namespace {
 
-// Windows 1.4 × 1.8 m, 0.25 m deep, six columns on five 3.2 m floors (the LiDAR split tests' building).
-synth::BuildingSpec gridBuilding() {
-    synth::BuildingSpec b;
-    b.name = "grid";
-    b.width = 24.0;
-    b.depth = 12.0;
-    b.floorHeights = {3.2, 3.2, 3.2, 3.2, 3.2};
-    b.parapet = 0.0;
-    b.walls[0].grid = {6, 1.4, 1.8, 0.7, 0.25, {}, {}};
-    b.walls[1].grid = {3, 1.2, 1.6, 0.8, 0.2, {}, {}};
-    b.walls[2].grid = {6, 1.2, 1.6, 0.8, 0.2, {}, {}};
-    b.walls[3].grid = {3, 1.2, 1.6, 0.8, 0.2, {}, {}};
-    return b;
-}
+using scenes::gridBuilding;
 
 const synth::SynthOutput& scan() {
     static const synth::SynthOutput out = [] {

@@ -16,6 +16,7 @@
 #include "model/error.h"
 #include "model/project_file.h"
 #include "model/session.h"
+#include "scenes/lidar_scenes.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -32,22 +33,7 @@ using namespace fenestra::lidar;
 
 namespace {
 
-// Five 3.2 m floors, windows centred in their floor and in their column, so the truth's floor
-// lines (slab levels) and column lines lie midway between openings — where the splitting functions
-// of Section 4.2 put their lines.
-synth::BuildingSpec gridBuilding() {
-    synth::BuildingSpec b;
-    b.name = "grid";
-    b.width = 24.0;
-    b.depth = 12.0;
-    b.floorHeights = {3.2, 3.2, 3.2, 3.2, 3.2};
-    b.parapet = 0.0;
-    b.walls[0].grid = {6, 1.4, 1.8, 0.7, 0.25, {}, {}};
-    b.walls[1].grid = {3, 1.2, 1.6, 0.8, 0.2, {}, {}};
-    b.walls[2].grid = {6, 1.2, 1.6, 0.8, 0.2, {}, {}};
-    b.walls[3].grid = {3, 1.2, 1.6, 0.8, 0.2, {}, {}};
-    return b;
-}
+using scenes::gridBuilding;
 
 struct Scan {
     synth::SynthOutput out;

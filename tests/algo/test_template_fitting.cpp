@@ -9,6 +9,7 @@
 #include "algo/synth/ground_truth.h"
 #include "io/offc_io.h"
 #include "model/error.h"
+#include "scenes/lidar_scenes.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -308,41 +309,15 @@ TEST(LayoutRegularisation, AlignsColumnsAndRowsWithEqualGaps) {
 
 namespace {
 
-// Five 3.2 m floors, 6 columns of 4 m; three window types in the pattern A B A C A B, centred in
-// their tile and floor.
-struct WindowType {
-    const char* name;
-    double width, height;
-};
-const WindowType kTypes[] = {{"A", 1.2, 1.6}, {"B", 2.0, 1.6}, {"C", 1.2, 2.2}};
-const int kPattern[] = {0, 1, 0, 2, 0, 1};
-
-synth::BuildingSpec typedBuilding() {
-    synth::BuildingSpec b;
-    b.name = "typed";
-    b.width = 24.0;
-    b.depth = 12.0;
-    b.floorHeights = {3.2, 3.2, 3.2, 3.2, 3.2};
-    b.parapet = 0.0;
-    for (int f = 0; f < 5; ++f)
-        for (int c = 0; c < 6; ++c) {
-            const WindowType& t = kTypes[kPattern[c]];
-            synth::Opening o;
-            o.u = 4.0 * c + 2.0 - 0.5 * t.width;
-            o.v = 3.2 * f + 1.6 - 0.5 * t.height;
-            o.width = t.width;
-            o.height = t.height;
-            o.depth = 0.25;
-            b.walls[0].windows.push_back(o);
-        }
-    return b;
-}
+using scenes::kTypedWindows;
+using scenes::typedBuilding;
+using scenes::WindowType;
 
 // The true templates (index = type) followed by the scaled variants of each.
 std::vector<CodedPlanarMesh> typedTemplates() {
     std::vector<CodedPlanarMesh> ts;
-    for (const WindowType& t : kTypes) ts.push_back(rectangleTemplate(t.name, t.width, t.height, kRecess));
-    for (const WindowType& t : kTypes) {
+    for (const WindowType& t : kTypedWindows) ts.push_back(rectangleTemplate(t.name, t.width, t.height, kRecess));
+    for (const WindowType& t : kTypedWindows) {
         auto v = withScaledVariants(rectangleTemplate(t.name, t.width, t.height, kRecess));
         ts.insert(ts.end(), v.begin() + 1, v.end());
     }

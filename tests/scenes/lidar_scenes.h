@@ -1,8 +1,8 @@
 #pragma once
-// Scenes and helpers shared by the LiDAR benchmarks (bench_lidar, bench_lidar_cgal, bench_enhance),
-// so their numbers refer to the same buildings and the same truth: the synthetic buildings, a scan
-// with one labelled wall (synthetic, or NUIST's wall_1.txt + its window/door files), the in-run
-// baseline and a stopwatch.
+// The scenes the LiDAR tests and benchmarks share (tests/ and bench/ both include this), so a
+// benchmark's numbers and a test's assertions refer to the same buildings and the same truth: the
+// synthetic buildings, and a scan with one labelled wall (synthetic, or NUIST's wall_1.txt plus its
+// window and door files).
 #include "algo/synth/building_spec.h"
 #include "algo/synth/ground_truth.h"
 #include "io/point_cloud_io.h"
@@ -12,24 +12,24 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <filesystem>
-#include <functional>
 #include <string>
 #include <vector>
 
-namespace fenestra::bench {
+namespace fenestra::scenes {
 
-// The five-floor 24 × 12 m grid building of the LiDAR tests.
+// The five-floor 24 × 12 m grid building: windows 1.4 × 1.8 m, 0.25 m deep, six columns on the
+// front, centred in their floor and column, so the truth's floor lines (slab levels) and column
+// lines lie midway between openings — where the splitting functions of Section 4.2 put them.
 inline synth::BuildingSpec gridBuilding() {
     synth::BuildingSpec b;
     b.name = "grid";
     b.width = 24.0;
     b.depth = 12.0;
     b.floorHeights = {3.2, 3.2, 3.2, 3.2, 3.2};
+    b.parapet = 0.0;
     b.walls[0].grid = {6, 1.4, 1.8, 0.7, 0.25, {}, {}};
     b.walls[1].grid = {3, 1.2, 1.6, 0.8, 0.2, {}, {}};
     b.walls[2].grid = {6, 1.2, 1.6, 0.8, 0.2, {}, {}};
@@ -57,17 +57,34 @@ inline synth::BuildingSpec fig15Building() {
     return b;
 }
 
-// Baseline measured in the same run: one pass over the points computing their bounding box.
-inline double baselineMs(const PointCloud& c) {
-    const auto t = std::chrono::steady_clock::now();
-    glm::vec3 lo(1e30f), hi(-1e30f);
-    for (const auto& p : c.positions) {
-        lo = glm::min(lo, p);
-        hi = glm::max(hi, p);
-    }
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
-    if (lo.x > hi.x) std::printf("(empty)\n");  // keeps the loop from being optimised away
-    return ms;
+// Five 3.2 m floors, 6 columns of 4 m on the front; three window types in the pattern A B A C A B,
+// centred in their tile and floor (the template-fitting test and benchmark).
+struct WindowType {
+    const char* name;
+    double width, height;
+};
+inline constexpr WindowType kTypedWindows[] = {{"A", 1.2, 1.6}, {"B", 2.0, 1.6}, {"C", 1.2, 2.2}};
+inline constexpr int kTypedPattern[] = {0, 1, 0, 2, 0, 1};
+
+inline synth::BuildingSpec typedBuilding() {
+    synth::BuildingSpec b;
+    b.name = "typed";
+    b.width = 24.0;
+    b.depth = 12.0;
+    b.floorHeights = {3.2, 3.2, 3.2, 3.2, 3.2};
+    b.parapet = 0.0;
+    for (int f = 0; f < 5; ++f)
+        for (int c = 0; c < 6; ++c) {
+            const WindowType& t = kTypedWindows[kTypedPattern[c]];
+            synth::Opening o;
+            o.u = 4.0 * c + 2.0 - 0.5 * t.width;
+            o.v = 3.2 * f + 1.6 - 0.5 * t.height;
+            o.width = t.width;
+            o.height = t.height;
+            o.depth = 0.25;
+            b.walls[0].windows.push_back(o);
+        }
+    return b;
 }
 
 // A scan with one labelled wall: its points and its plane (scan frame).
@@ -79,7 +96,7 @@ struct LabelledScan {
     std::vector<std::uint32_t> wallPoints;
 };
 
-inline LabelledScan synthetic(const std::string& name, std::size_t points, double sigma, synth::OccluderPreset occ) {
+inline LabelledScan syntheticLabelledScan(const std::string& name, std::size_t points, double sigma, synth::OccluderPreset occ) {
     synth::SynthSettings s;
     s.scan.targetPoints = points;
     s.scan.sigma = sigma;
@@ -101,7 +118,7 @@ inline LabelledScan synthetic(const std::string& name, std::size_t points, doubl
 }
 
 // NUIST: wall_1.txt plus every window/door file of the façade in one cloud; truth = the wall's points.
-inline bool nuist(const std::filesystem::path& dir, LabelledScan& l) {
+inline bool nuistLabelledScan(const std::filesystem::path& dir, LabelledScan& l) {
     if (!std::filesystem::exists(dir / "wall_1.txt")) return false;
     const PointCloud wall = readPointCloud((dir / "wall_1.txt").string());
     l.cloud.origin = wall.origin;
@@ -142,10 +159,4 @@ inline bool nuist(const std::filesystem::path& dir, LabelledScan& l) {
     return true;
 }
 
-inline double msOf(const std::function<void()>& f) {
-    const auto t = std::chrono::steady_clock::now();
-    f();
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
-}
-
-}  // namespace fenestra::bench
+}  // namespace fenestra::scenes
