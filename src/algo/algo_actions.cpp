@@ -149,8 +149,10 @@ void registerAlgoActions(ActionRegistry& r, std::shared_ptr<ImageCache> images) 
                                               " ranked alternative(s)");
                applyAutoSplitPlan(s, plan, option);
            }});
-    r.add({"export-obj", "Export OBJ", "export-obj PATH", "Writes the 2.5-D model (leaves extruded by depth, textured) as OBJ + MTL.", "Ctrl+E",
-           OpCategory::None, nullptr, [](Session& s, const ActionArgs& a) { exportObj(s.document(), a.filePath(a.word(0, "OBJ path"))); }});
+    r.add({"export-obj", "Export model (OBJ, glTF)", "export-obj PATH.obj|PATH.glb",
+           "Writes the 2.5-D model (leaves extruded by depth, textured with the photo): .obj as OBJ + MTL, .glb as glTF binary with the image embedded.",
+           "Ctrl+E", OpCategory::None, nullptr,
+           [](Session& s, const ActionArgs& a) { exportFacadeModel(s.document(), a.filePath(a.word(0, "model path (.obj or .glb)"))); }});
     r.add({"export-labels", "Export label map", "export-labels PATH [facade=F]", "Writes the per-pixel semantic class of the leaves as a PNG.", "",
            OpCategory::None, nullptr,
            [](Session& s, const ActionArgs& a) { exportLabelMap(s.document(), a.integerOr("facade", 0), a.filePath(a.word(0, "PNG path"))); }});

@@ -9,7 +9,9 @@
 
 #include "io/city_formats.h"
 #include "io/formats.h"
+#include "io/image_io.h"
 #include "io/io_detail.h"
+#include "io/textured_glb.h"
 #include "model/atomic_file.h"
 #include "model/error.h"
 
@@ -127,6 +129,63 @@ tinygltf::Value toValue(const nlohmann::json& j) {
     return {};
 }
 
+
+// Appends `n` bytes as a buffer view of buffer 0 (4-byte aligned, as accessors need); target 0 = none
+// (images). Returns the view's index.
+int addBufferView(tinygltf::Model& gm, const void* data, std::size_t n, int target) {
+    auto& bytes = gm.buffers[0].data;
+    while (bytes.size() % 4) bytes.push_back(0);
+    tinygltf::BufferView bv;
+    bv.buffer = 0;
+    bv.byteOffset = bytes.size();
+    bv.byteLength = n;
+    bv.target = target;
+    const auto* p = static_cast<const unsigned char*>(data);
+    bytes.insert(bytes.end(), p, p + n);
+    gm.bufferViews.push_back(bv);
+    return static_cast<int>(gm.bufferViews.size()) - 1;
+}
+
+// A float VEC2/VEC3 vertex attribute; `bounds`: with min/max (POSITION needs them).
+int addFloatAccessor(tinygltf::Model& gm, const std::vector<float>& v, int components, bool bounds) {
+    tinygltf::Accessor a;
+    a.bufferView = addBufferView(gm, v.data(), v.size() * sizeof(float), TINYGLTF_TARGET_ARRAY_BUFFER);
+    a.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+    a.type = components == 2 ? TINYGLTF_TYPE_VEC2 : TINYGLTF_TYPE_VEC3;
+    a.count = v.size() / static_cast<std::size_t>(components);
+    if (bounds) {
+        a.minValues.assign(static_cast<std::size_t>(components), 1e30);
+        a.maxValues.assign(static_cast<std::size_t>(components), -1e30);
+        for (std::size_t i = 0; i < v.size(); ++i) {
+            const std::size_t c = i % static_cast<std::size_t>(components);
+            a.minValues[c] = std::min(a.minValues[c], static_cast<double>(v[i]));
+            a.maxValues[c] = std::max(a.maxValues[c], static_cast<double>(v[i]));
+        }
+    }
+    gm.accessors.push_back(a);
+    return static_cast<int>(gm.accessors.size()) - 1;
+}
+
+int addIndexAccessor(tinygltf::Model& gm, const std::vector<std::uint32_t>& indices) {
+    tinygltf::Accessor a;
+    a.bufferView = addBufferView(gm, indices.data(), indices.size() * sizeof(std::uint32_t), TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+    a.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+    a.type = TINYGLTF_TYPE_SCALAR;
+    a.count = indices.size();
+    gm.accessors.push_back(a);
+    return static_cast<int>(gm.accessors.size()) - 1;
+}
+
+void writeGlb(tinygltf::Model& gm, const std::string& path) {
+    auto& bytes = gm.buffers[0].data;
+    while (!bytes.empty() && bytes.size() % 4) bytes.push_back(0);
+    if (bytes.empty()) gm.buffers.clear();
+    tinygltf::TinyGLTF writer;
+    std::ostringstream os;
+    if (!writer.WriteGltfSceneToStream(&gm, os, false, true)) throw IoError(path, "tinygltf could not encode the glTF model");
+    writeFileAtomically(path, os.str());
+}
+
 }  // namespace
 
 void writeGlbModel(const CityModel& model, const std::string& path) {
@@ -143,7 +202,6 @@ void writeGlbModel(const CityModel& model, const std::string& path) {
     gm.asset.version = "2.0";
     gm.asset.generator = "Fenestra";
     gm.buffers.emplace_back();
-    auto& bytes = gm.buffers[0].data;
     std::map<std::string, int> materialOf;
     auto material = [&](const std::string& cls) {
         const auto it = materialOf.find(cls);
@@ -159,18 +217,7 @@ void writeGlbModel(const CityModel& model, const std::string& path) {
         gm.materials.push_back(m);
         return materialOf[cls] = static_cast<int>(gm.materials.size()) - 1;
     };
-    auto view = [&](const void* data, std::size_t n, int target) {
-        while (bytes.size() % 4) bytes.push_back(0);
-        tinygltf::BufferView bv;
-        bv.buffer = 0;
-        bv.byteOffset = bytes.size();
-        bv.byteLength = n;
-        bv.target = target;
-        const auto* p = static_cast<const unsigned char*>(data);
-        bytes.insert(bytes.end(), p, p + n);
-        gm.bufferViews.push_back(bv);
-        return static_cast<int>(gm.bufferViews.size()) - 1;
-    };
+    auto view = [&](const void* data, std::size_t n, int target) { return addBufferView(gm, data, n, target); };
     tinygltf::Scene scene;
     for (const auto& o : model.objects) {
         if (!o.parents.empty() && model.find(o.parents[0])) continue;  // merged into its top-level object
@@ -202,34 +249,10 @@ void writeGlbModel(const CityModel& model, const std::string& path) {
         mesh.name = o.id;
         for (auto& [cls, p] : prims) {
             if (p.indices.empty()) continue;
-            tinygltf::Accessor pos, nor, ind;
-            pos.bufferView = view(p.positions.data(), p.positions.size() * sizeof(float), TINYGLTF_TARGET_ARRAY_BUFFER);
-            pos.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
-            pos.type = TINYGLTF_TYPE_VEC3;
-            pos.count = p.positions.size() / 3;
-            pos.minValues = {1e30, 1e30, 1e30};
-            pos.maxValues = {-1e30, -1e30, -1e30};
-            for (std::size_t i = 0; i < p.positions.size(); ++i) {
-                pos.minValues[i % 3] = std::min(pos.minValues[i % 3], static_cast<double>(p.positions[i]));
-                pos.maxValues[i % 3] = std::max(pos.maxValues[i % 3], static_cast<double>(p.positions[i]));
-            }
-            gm.accessors.push_back(pos);
-            const int posA = static_cast<int>(gm.accessors.size()) - 1;
-            nor.bufferView = view(p.normals.data(), p.normals.size() * sizeof(float), TINYGLTF_TARGET_ARRAY_BUFFER);
-            nor.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
-            nor.type = TINYGLTF_TYPE_VEC3;
-            nor.count = p.normals.size() / 3;
-            gm.accessors.push_back(nor);
-            const int norA = static_cast<int>(gm.accessors.size()) - 1;
-            ind.bufferView = view(p.indices.data(), p.indices.size() * sizeof(std::uint32_t), TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
-            ind.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
-            ind.type = TINYGLTF_TYPE_SCALAR;
-            ind.count = p.indices.size();
-            gm.accessors.push_back(ind);
             tinygltf::Primitive prim;
-            prim.attributes["POSITION"] = posA;
-            prim.attributes["NORMAL"] = norA;
-            prim.indices = static_cast<int>(gm.accessors.size()) - 1;
+            prim.attributes["POSITION"] = addFloatAccessor(gm, p.positions, 3, true);
+            prim.attributes["NORMAL"] = addFloatAccessor(gm, p.normals, 3, false);
+            prim.indices = addIndexAccessor(gm, p.indices);
             prim.material = material(cls);
             prim.mode = TINYGLTF_MODE_TRIANGLES;
             prim.extras = tinygltf::Value(tinygltf::Value::Object{{"semantic", tinygltf::Value(cls.empty() ? std::string("none") : cls)}});
@@ -252,12 +275,92 @@ void writeGlbModel(const CityModel& model, const std::string& path) {
         {"crs", tinygltf::Value(model.crs)}});
     gm.scenes.push_back(scene);
     gm.defaultScene = 0;
-    while (!bytes.empty() && bytes.size() % 4) bytes.push_back(0);
-    if (bytes.empty()) gm.buffers.clear();
-    tinygltf::TinyGLTF writer;
-    std::ostringstream os;
-    if (!writer.WriteGltfSceneToStream(&gm, os, false, true)) throw IoError(path, "tinygltf could not encode the glTF model");
-    writeFileAtomically(path, os.str());
+    writeGlb(gm, path);
 }
 
 }  // namespace fenestra::io_detail
+
+namespace fenestra {
+
+void writeTexturedGlb(const std::vector<TexturedGlbMesh>& meshes, const std::string& path, const nlohmann::json& sceneExtras) {
+    using io_detail::addFloatAccessor;
+    tinygltf::Model gm;
+    gm.asset.version = "2.0";
+    gm.asset.generator = "Fenestra";
+    gm.buffers.emplace_back();
+    tinygltf::Scene scene;
+    for (const TexturedGlbMesh& m : meshes) {
+        const std::string what = path + ": mesh '" + m.name + "'";
+        if (m.texcoords.size() != m.positions.size()) throw InvalidArgumentError(what + ": one texcoord per position needed");
+        if (m.triangles.size() % 3 != 0) throw InvalidArgumentError(what + ": the triangle list is not a multiple of 3");
+        for (std::uint32_t i : m.triangles)
+            if (i >= m.positions.size()) throw InvalidArgumentError(what + ": triangle index " + std::to_string(i) + " out of range");
+        tinygltf::Node node;
+        node.name = m.name;
+        if (!m.extras.empty()) node.extras = io_detail::toValue(m.extras);
+        if (!m.triangles.empty()) {
+            std::vector<glm::dvec3> normals(m.positions.size(), glm::dvec3(0.0));
+            for (std::size_t t = 0; t < m.triangles.size(); t += 3) {
+                const glm::dvec3 &a = m.positions[m.triangles[t]], &b = m.positions[m.triangles[t + 1]], &c = m.positions[m.triangles[t + 2]];
+                const glm::dvec3 n = glm::cross(b - a, c - a);
+                for (int k = 0; k < 3; ++k) normals[m.triangles[t + static_cast<std::size_t>(k)]] += n;
+            }
+            std::vector<float> pos, nor, uv;
+            for (std::size_t i = 0; i < m.positions.size(); ++i) {
+                // A vertex of no (or only degenerate) triangles still needs a unit normal to validate.
+                const double len = glm::length(normals[i]);
+                const glm::dvec3 n = len > 1e-300 ? normals[i] / len : glm::dvec3(0.0, 0.0, 1.0);
+                pos.insert(pos.end(), {static_cast<float>(m.positions[i].x), static_cast<float>(m.positions[i].y), static_cast<float>(m.positions[i].z)});
+                nor.insert(nor.end(), {static_cast<float>(n.x), static_cast<float>(n.y), static_cast<float>(n.z)});
+                uv.insert(uv.end(), {static_cast<float>(m.texcoords[i].x), static_cast<float>(m.texcoords[i].y)});
+            }
+            tinygltf::Material mat;
+            mat.name = m.name;
+            mat.pbrMetallicRoughness.metallicFactor = 0.0;
+            mat.pbrMetallicRoughness.roughnessFactor = 1.0;
+            if (!m.texture.empty()) {
+                const std::string png = encodePngBytes(m.texture, what + " texture");
+                tinygltf::Image img;
+                img.name = m.name;
+                img.mimeType = "image/png";
+                img.bufferView = io_detail::addBufferView(gm, png.data(), png.size(), 0);
+                gm.images.push_back(img);
+                if (gm.samplers.empty()) {
+                    tinygltf::Sampler s;
+                    s.magFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
+                    s.minFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
+                    s.wrapS = TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE;
+                    s.wrapT = TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE;
+                    gm.samplers.push_back(s);
+                }
+                tinygltf::Texture tex;
+                tex.source = static_cast<int>(gm.images.size()) - 1;
+                tex.sampler = 0;
+                gm.textures.push_back(tex);
+                mat.pbrMetallicRoughness.baseColorTexture.index = static_cast<int>(gm.textures.size()) - 1;
+                mat.pbrMetallicRoughness.baseColorTexture.texCoord = 0;
+            }
+            gm.materials.push_back(mat);
+            tinygltf::Primitive prim;
+            prim.attributes["POSITION"] = addFloatAccessor(gm, pos, 3, true);
+            prim.attributes["NORMAL"] = addFloatAccessor(gm, nor, 3, false);
+            prim.attributes["TEXCOORD_0"] = addFloatAccessor(gm, uv, 2, false);
+            prim.indices = io_detail::addIndexAccessor(gm, m.triangles);
+            prim.material = static_cast<int>(gm.materials.size()) - 1;
+            prim.mode = TINYGLTF_MODE_TRIANGLES;
+            tinygltf::Mesh mesh;
+            mesh.name = m.name;
+            mesh.primitives.push_back(prim);
+            gm.meshes.push_back(mesh);
+            node.mesh = static_cast<int>(gm.meshes.size()) - 1;
+        }
+        gm.nodes.push_back(node);
+        scene.nodes.push_back(static_cast<int>(gm.nodes.size()) - 1);
+    }
+    if (!sceneExtras.empty()) scene.extras = io_detail::toValue(sceneExtras);
+    gm.scenes.push_back(scene);
+    gm.defaultScene = 0;
+    io_detail::writeGlb(gm, path);
+}
+
+}  // namespace fenestra

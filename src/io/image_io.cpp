@@ -504,4 +504,11 @@ void saveImage(const std::string& path, const ImageGray8& image, const ImageWrit
     writeEncoded(path, image.data.data(), image.width, image.height, 1, options, nullptr);
 }
 
+std::string encodePngBytes(const ImageRgb8& image, const std::string& what, const ImageWriteOptions& options) {
+    checkImage(what, image.width, image.height, image.data.size(), 3);
+    PngSink sink;
+    if (!encodePng(sink, image.data.data(), image.width, image.height, 3, options)) throw IoError(what, std::string("cannot encode PNG: ") + sink.error);
+    return std::move(sink.bytes);
+}
+
 }  // namespace fenestra

@@ -42,4 +42,10 @@ struct ImageWriteOptions {
 void saveImage(const std::string& path, const ImageRgb8& image, const ImageWriteOptions& options = {});
 void saveImage(const std::string& path, const ImageGray8& image, const ImageWriteOptions& options = {});
 
+/// The PNG file bytes of `image` (what saveImage writes to a .png), for embedding (the textured glTF
+/// export puts them in its binary buffer). `what` names the image in errors. Throws
+/// InvalidArgumentError for an empty image or one whose data does not match its size, IoError when
+/// libpng fails.
+std::string encodePngBytes(const ImageRgb8& image, const std::string& what, const ImageWriteOptions& options = {});
+
 }  // namespace fenestra

@@ -1,6 +1,7 @@
 #include "algo/photo/facade_export.h"
 
 #include "io/image_io.h"
+#include "io/textured_glb.h"
 #include "model/atomic_file.h"
 #include "model/error.h"
 
@@ -197,6 +198,55 @@ ObjExportStats exportObj(const Document& doc, const std::string& objPath) {
     writeFileAtomically(mtl.string(), m.str());
     writeFileAtomically(obj.string(), o.str());
     return stats;
+}
+
+ObjExportStats exportGlb(const Document& doc, const std::string& glbPath) {
+    if (doc.facades().empty()) throw InvalidStateError("nothing to export: the document has no façade");
+    std::vector<TexturedGlbMesh> meshes;
+    std::vector<bool> zUp;
+    ObjExportStats stats;
+    glm::dvec3 lo(1e300), hi(-1e300);
+    for (std::size_t fi = 0; fi < doc.facades().size(); ++fi) {
+        const Facade& f = doc.facades()[fi];
+        std::size_t leafCount = 0;
+        const std::vector<TexturedQuad> quads = extrudeFacade(doc, fi, &leafCount);
+        stats.leaves += leafCount;
+        stats.faces += quads.size();
+        TexturedGlbMesh m;
+        m.name = f.name.empty() ? mtlName(fi) : f.name;
+        m.extras = {{"facade", fi}, {"leaves", leafCount}};
+        for (const TexturedQuad& q : quads) {
+            const auto base = static_cast<std::uint32_t>(m.positions.size());
+            for (int i = 0; i < 4; ++i) {
+                m.positions.push_back(q.p[i]);
+                m.texcoords.emplace_back(q.uv[i][0], 1.0 - q.uv[i][1]);  // OBJ's v up → glTF's v down
+                if (f.wallFrame) lo = glm::min(lo, q.p[i]), hi = glm::max(hi, q.p[i]);
+            }
+            m.triangles.insert(m.triangles.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+        }
+        if (!f.imagePath.empty()) m.texture = loadImage(f.imagePath);
+        meshes.push_back(std::move(m));
+        zUp.push_back(f.wallFrame.has_value());
+    }
+    // LiDAR walls are in scan coordinates (z up, maybe far from 0): y up about a whole-metre centre.
+    const glm::dvec3 offset = lo.x <= hi.x ? glm::round(0.5 * (lo + hi)) : glm::dvec3(0.0);
+    for (std::size_t i = 0; i < meshes.size(); ++i)
+        if (zUp[i])
+            for (glm::dvec3& p : meshes[i].positions) {
+                const glm::dvec3 l = p - offset;
+                p = {l.x, l.z, -l.y};
+            }
+    for (const auto& m : meshes) stats.vertices += m.positions.size();
+    writeTexturedGlb(meshes, glbPath, {{"fenestra_origin", {offset.x, offset.y, offset.z}}});
+    return stats;
+}
+
+ObjExportStats exportFacadeModel(const Document& doc, const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (ext == ".obj") return exportObj(doc, path);
+    if (ext == ".glb") return exportGlb(doc, path);
+    throw UnsupportedError(path, "cannot export the 2.5-D model as '" + ext + "' (writable: .obj with its .mtl, .glb)");
 }
 
 void exportLabelMap(const Document& doc, int facadeIndex, const std::string& pngPath) {

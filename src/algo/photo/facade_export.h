@@ -40,6 +40,20 @@ std::vector<TexturedQuad> extrudeFacade(const Document& doc, std::size_t facadeI
 /// without façades, IoError when a file cannot be written.
 ObjExportStats exportObj(const Document& doc, const std::string& objPath);
 
+/// Writes the same 2.5-D model as glTF 2.0 binary (io/textured_glb.h): one node per façade, its
+/// quads as triangles with texcoords (glTF's: (0, 0) = the image's top-left, so pixel (px, py) of a
+/// W×H photo is at (px / W, py / H)), textured with the façade's image embedded as a PNG. Photo
+/// façades keep the OBJ frame above (already glTF's y up); LiDAR walls (WallFrame, z up) are turned
+/// to y up, (x, y, z) → (x, z, −y), relative to a whole-metre offset near their centre recorded in
+/// the scene's extras "fenestra_origin". A façade without an image is written untextured. Throws
+/// InvalidStateError for a document without façades, what loadImage throws for an unreadable
+/// image (naming it), IoError when the file cannot be written.
+ObjExportStats exportGlb(const Document& doc, const std::string& glbPath);
+
+/// exportObj or exportGlb by `path`'s extension (.obj, .glb; case-insensitive). Throws
+/// UnsupportedError naming the path for any other extension, else what they throw.
+ObjExportStats exportFacadeModel(const Document& doc, const std::string& path);
+
 /// The label map of façade `facadeIndex`: an 8-bit single-channel PNG (image size) whose value at a
 /// pixel is labelIndex() of the effective semantic class of the leaf covering the pixel centre
 /// (0 = unset; the mapping is in docs/project-format.md). Throws InvalidArgumentError for a bad
