@@ -679,3 +679,64 @@ TEST(Sculpt, CheckMeshPlanarityAndDuplicates) {
     dup.vertices.back() = dup.vertices[0] + glm::dvec3(0.002, 0, 0);  // 2 mm: distinct
     EXPECT_EQ(checkMesh(dup).duplicateVertices, 0u);
 }
+
+namespace {
+
+// kWall with a vertex M on the façade's top edge, bent 0.5 mm out of the façade (−y) and 0.5 mm up
+// out of the roof: a nearly planar polygon mesh as a coplanar merge of 3D BAG's LoD2.2 leaves it
+// (found on Delft buildings). M is a convex corner of both the façade and the roof polygon, and both
+// list it first, so an ear clipper starting there cuts the same sliver ear (0,0,15)–M–(20,0,15) out of
+// both faces.
+Mesh wallWithBentTopEdge() {
+    Mesh m = kWall;
+    const auto mid = static_cast<std::uint32_t>(m.vertices.size());
+    m.vertices.push_back({10.0, -0.0005, 15.0005});
+    m.faces[2] = {mid, 4, 0, 1, 5};  // the façade y = 0 (was 0, 1, 5, 4)
+    m.faces[1] = {mid, 5, 7, 6, 4};  // the roof z = 15 (was 4, 5, 7, 6)
+    return m;
+}
+
+}  // namespace
+
+// Regression (Delft jobs that died with SIGSEGV or never ended): triangulating each polygon on its
+// own put the sliver into both faces, so the triangles were no 2-manifold (an edge with four
+// triangles); corefinement refused them and the Nef fallback crashed or looped inside CGAL. The
+// faces are now triangulated without reusing an edge: the mesh checks as a solid and both paths sculpt it.
+TEST(Sculpt, NearlyPlanarFacesSharingABentEdgeTriangulateAsOneSolid) {
+    const Mesh bent = wallWithBentTopEdge();
+    const MeshCheck c = checkMesh(bent);
+    EXPECT_TRUE(c.ok()) << c.summary();
+    EXPECT_EQ(c.selfIntersections, 0u) << c.summary();
+    EXPECT_NEAR(c.volume, kWallVolume, 0.1);  // the bend adds ≈ 0.06 m³ (cones over both faces)
+    const auto els = windows(3, 1.2, 1.5);
+    const auto r = sculpt::sculpt(bent, els);
+    EXPECT_EQ(r.stats.path, "corefinement (staged)") << r.stats.fallbackReason;
+    expectOk(r.mesh, "fast path");
+    EXPECT_EQ(summarizeSemantics(r).windows, 3u);
+    // The three recesses, up to the bend's volume, which depends on how its faces are triangulated.
+    EXPECT_NEAR(meshVolume(r.mesh), meshVolume(bent) - 3 * 1.2 * 1.5 * 0.5, 0.02);
+    SculptOptions exact;
+    exact.path = SculptOptions::Path::Nef;
+    const auto e = sculpt::sculpt(bent, els, exact);
+    EXPECT_EQ(e.stats.path, "nef (staged)");
+    expectOk(e.mesh, "exact path");
+    EXPECT_NEAR(meshVolume(e.mesh), meshVolume(r.mesh), 1e-6);
+}
+
+// A coarse mesh that intersects itself is refused by the exact path with a message, before CGAL's
+// Nef polyhedron (which assumes a solid's boundary and crashes or loops otherwise) sees it.
+TEST(Sculpt, TheExactPathRefusesASelfIntersectingComponent) {
+    Mesh folded = kWall;
+    folded.vertices[7] = {10.0, -2.0, 7.5};  // the corner (20, 3, 15) pulled through the façade
+    ASSERT_GT(checkMesh(folded).selfIntersections, 0u);
+    for (const auto path : {SculptOptions::Path::Nef, SculptOptions::Path::Auto}) {
+        SculptOptions o;
+        o.path = path;
+        try {
+            (void)sculpt::sculpt(folded, windows(1, 1.2, 1.5), o);
+            ADD_FAILURE() << "a self-intersecting coarse mesh was sculpted";
+        } catch (const InvalidArgumentError& err) {
+            EXPECT_NE(std::string(err.what()).find("component 0 of the coarse mesh intersects itself"), std::string::npos) << err.what();
+        }
+    }
+}

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 namespace fenestra::lidar {
@@ -238,7 +239,25 @@ EnhanceResult runEnhance(const PointCloud& cloud, const std::optional<Mesh>& mes
             }
             r.elements.push_back(std::move(e));
         }
-    r.sculpted = sculpt::sculpt(r.split.mapping.rectified, boxes, params.sculpt);
+    try {
+        r.sculpted = sculpt::sculpt(r.split.mapping.rectified, boxes, params.sculpt);
+    } catch (const InvalidArgumentError& err) {
+        // Sparse wall points (airborne lidar) can put a wall's plane or top far from the model's, and
+        // pushing the face / raising the top drags shared vertices until the solid folds through
+        // itself. Say so, with how far each wall moved, rather than only what the booleans refused.
+        if (!sculpt::checkMesh(r.split.mapping.rectified).solid() && sculpt::checkMesh(model).solid()) {
+            std::string moved;
+            for (std::size_t w = 0; w < r.split.mapping.walls.size(); ++w) {
+                const MappedWall& mw = r.split.mapping.walls[w];
+                char buf[160];
+                std::snprintf(buf, sizeof buf, "%swall %zu pushed %+.2f m, top raised %.2f m", moved.empty() ? "" : "; ", w, mw.shift, mw.raised);
+                moved += buf;
+            }
+            throw InvalidArgumentError("rectifying the model onto the scanned wall(s) (" + moved +
+                                       ") leaves a solid that intersects itself, so it cannot be sculpted: " + err.what());
+        }
+        throw;
+    }
     r.seconds["sculpt"] = secondsSince(t);
 
     t = stage("check");

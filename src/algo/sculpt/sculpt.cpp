@@ -11,6 +11,7 @@
 #include <numeric>
 #include <set>
 #include <unordered_map>
+#include <unordered_set>
 
 namespace fenestra::sculpt {
 namespace {
@@ -199,36 +200,91 @@ Mesh meshOf(const detail::TriSoup& soup, const glm::dvec3& origin) {
 }
 
 // Triangles of a polygon: ear clipping (faces may be non-convex after the coplanar merge), a fan when
-// that fails (a degenerate face, which checkMesh reports anyway).
-void triangulateFace(const Mesh& m, const std::vector<std::uint32_t>& f, std::vector<std::array<std::uint32_t, 3>>& out) {
+// that fails (a degenerate face, which checkMesh reports anyway). `rotation`: the vertex the clipper
+// starts from (it clips the first ear it finds, so another start gives another triangulation).
+void triangulateFace(const Mesh& m, const std::vector<std::uint32_t>& f, std::size_t rotation, std::vector<std::array<std::uint32_t, 3>>& out) {
     if (f.size() == 3) {
         out.push_back({f[0], f[1], f[2]});
         return;
     }
-    const glm::dvec3 n = newell(m.vertices, f);
-    if (glm::length(n) > 0.0) {
+    const std::size_t n = f.size();
+    const glm::dvec3 normal = newell(m.vertices, f);
+    if (glm::length(normal) > 0.0) {
         std::vector<glm::dvec3> pts;
-        pts.reserve(f.size());
-        for (auto v : f) pts.push_back(m.vertices[v]);
+        pts.reserve(n);
+        for (std::size_t k = 0; k < n; ++k) pts.push_back(m.vertices[f[(k + rotation) % n]]);
         std::vector<std::array<std::uint32_t, 3>> tris;
-        if (triangulatePolygon({projectToPlane(pts, n)}, tris) && tris.size() == f.size() - 2) {
-            for (const auto& t : tris) out.push_back({f[t[0]], f[t[1]], f[t[2]]});
+        if (triangulatePolygon({projectToPlane(pts, normal)}, tris) && tris.size() == n - 2) {
+            for (const auto& t : tris) out.push_back({f[(t[0] + rotation) % n], f[(t[1] + rotation) % n], f[(t[2] + rotation) % n]});
             return;
         }
     }
-    for (std::size_t i = 1; i + 1 < f.size(); ++i) out.push_back({f[0], f[i], f[i + 1]});
+    for (std::size_t i = 1; i + 1 < n; ++i) out.push_back({f[0], f[i], f[i + 1]});
 }
 
 // `source` (when given) gets per triangle the index of the face it came from.
+//
+// The faces are triangulated one by one, yet the triangles must still form a 2-manifold: no diagonal
+// of one face may be an edge of the mesh or a diagonal another face chose. That happens on a nearly
+// planar polygon mesh (a coplanar merge within 1 mm / 1°, 3D BAG's LoD2.2): where a wall and its roof
+// share a chain a–b–c whose middle vertex b bends slightly out of both planes, b is a convex corner of
+// both polygons and both clippers may cut the same sliver ear (a, b, c); the two copies, of opposite
+// orientation, make the edge a–c carry four triangles. Corefinement refuses such a soup and Nef
+// polyhedra crash or loop on it. So a face whose triangulation reuses an edge is triangulated again
+// from another start vertex (up to kRotations of them); if none avoids the reuse, the first one stays
+// and checkMesh / the booleans report the mesh.
 detail::TriSoup soupOf(const Mesh& m, std::vector<std::uint32_t>* source = nullptr) {
+    constexpr std::size_t kRotations = 16;
     detail::TriSoup s;
     s.points = m.vertices;
+    std::vector<char> valid(m.faces.size(), 0);
+    std::unordered_set<std::uint64_t> edges;  // every polygon edge, then every diagonal chosen
     for (std::size_t fi = 0; fi < m.faces.size(); ++fi) {
         const auto& f = m.faces[fi];
-        bool valid = f.size() >= 3;
-        for (auto v : f) valid = valid && v < m.vertices.size();
-        if (!valid) continue;
-        triangulateFace(m, f, s.triangles);
+        bool ok = f.size() >= 3;
+        for (auto v : f) ok = ok && v < m.vertices.size();
+        valid[fi] = ok;
+        if (ok)
+            for (std::size_t i = 0; i < f.size(); ++i) edges.insert(edgeKey(f[i], f[(i + 1) % f.size()]));
+    }
+    std::vector<std::array<std::uint32_t, 3>> tris, firstTris;
+    std::vector<std::uint64_t> diagonals, firstDiagonals;
+    std::unordered_set<std::uint64_t> own;
+    for (std::size_t fi = 0; fi < m.faces.size(); ++fi) {
+        if (!valid[fi]) continue;
+        const auto& f = m.faces[fi];
+        const std::size_t n = f.size();
+        if (n == 3) {
+            s.triangles.push_back({f[0], f[1], f[2]});
+            if (source) source->push_back(static_cast<std::uint32_t>(fi));
+            continue;
+        }
+        own.clear();  // the face's own edges
+        for (std::size_t i = 0; i < n; ++i) own.insert(edgeKey(f[i], f[(i + 1) % n]));
+        bool reused = true;
+        for (std::size_t r = 0; r < std::min(n, kRotations) && reused; ++r) {
+            tris.clear();
+            diagonals.clear();
+            triangulateFace(m, f, r, tris);
+            reused = false;
+            for (const auto& t : tris)
+                for (std::size_t k = 0; k < 3; ++k) {
+                    const std::uint64_t e = edgeKey(t[k], t[(k + 1) % 3]);
+                    if (own.count(e)) continue;
+                    diagonals.push_back(e);
+                    reused = reused || edges.count(e) > 0;
+                }
+            if (r == 0) {
+                firstTris = tris;
+                firstDiagonals = diagonals;
+            }
+        }
+        if (reused) {  // no start avoids it: keep the first triangulation
+            tris.swap(firstTris);
+            diagonals.swap(firstDiagonals);
+        }
+        edges.insert(diagonals.begin(), diagonals.end());
+        s.triangles.insert(s.triangles.end(), tris.begin(), tris.end());
         if (source) source->resize(s.triangles.size(), static_cast<std::uint32_t>(fi));
     }
     return s;

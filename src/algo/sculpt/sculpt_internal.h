@@ -50,7 +50,8 @@ bool corefineAll(const Mesh& coarse, const std::vector<std::uint32_t>& coarseSou
 /// The exact path (Nef_polyhedron_3 over Epeck). The coarse mesh may consist of several closed,
 /// possibly overlapping components. Nef polyhedra carry no face data: `out.source` stays empty and
 /// sculpt.cpp attributes the output faces geometrically (attributeSources). Throws
-/// InvalidArgumentError when it cannot be used.
+/// InvalidArgumentError when it cannot be used: a component of the coarse mesh that is not closed or
+/// that intersects itself (Nef_polyhedron_3 would crash or loop on it).
 TriSoup nefAll(const Mesh& coarse, const std::vector<Operand>& operands, BooleanTimes& times);
 
 /// Pairs of intersecting non-adjacent triangles of `triangles` (CGAL's self_intersections).

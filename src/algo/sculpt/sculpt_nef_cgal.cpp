@@ -10,6 +10,7 @@
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/boost/graph/convert_nef_polyhedron_to_polygon_mesh.h>
 #include <CGAL/boost/graph/helpers.h>
@@ -42,8 +43,14 @@ void soupOf(const Mesh& m, std::vector<EK::Point_3>& pts, std::vector<std::vecto
         for (std::size_t i = 1; i + 1 < f.size(); ++i) polys.push_back({f[0], f[i], f[i + 1]});
 }
 
-Nef closedNef(ESM& sm, const std::string& what) {
+// Nef_polyhedron_3's constructor assumes a closed 2-manifold that bounds a volume; given a surface
+// that intersects itself (two copies of one triangle, faces crossing) it builds an inconsistent
+// structure on which the next boolean crashes or never ends (found on 3D BAG buildings). So such a
+// surface is refused here, by name, before CGAL sees it.
+Nef closedNef(ESM& sm, const std::string& what, bool checkSelfIntersections) {
     if (!CGAL::is_closed(sm)) throw InvalidArgumentError("sculpt (exact path): " + what + " is not closed");
+    if (checkSelfIntersections && PMP::does_self_intersect(sm))
+        throw InvalidArgumentError("sculpt (exact path): " + what + " intersects itself (not the boundary of a solid)");
     if (!PMP::is_outward_oriented(sm)) PMP::reverse_face_orientations(sm);
     return Nef(sm);
 }
@@ -66,7 +73,7 @@ TriSoup nefAll(const Mesh& coarse, const std::vector<Operand>& operands, Boolean
     if (parts.empty()) throw InvalidArgumentError("sculpt (exact path): the coarse mesh has no faces");
     Nef model;
     for (std::size_t i = 0; i < parts.size(); ++i) {
-        Nef part = closedNef(parts[i], "component " + std::to_string(i) + " of the coarse mesh");
+        Nef part = closedNef(parts[i], "component " + std::to_string(i) + " of the coarse mesh", true);
         model = i == 0 ? part : model + part;
     }
     times.convert += msSince(t0);
@@ -75,7 +82,7 @@ TriSoup nefAll(const Mesh& coarse, const std::vector<Operand>& operands, Boolean
         soupOf(op.mesh, pts, polys);
         ESM sm;
         PMP::polygon_soup_to_polygon_mesh(pts, polys, sm);
-        Nef cutter = closedNef(sm, "a box operand");
+        Nef cutter = closedNef(sm, "a box operand", false);  // our own prisms, disjoint by construction
         times.convert += msSince(t0);
         t0 = std::chrono::steady_clock::now();
         if (op.op == SculptOp::Difference)
