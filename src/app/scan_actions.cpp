@@ -1,5 +1,7 @@
 #include "app/scan_actions.h"
 
+#include "app/copc_streaming.h"
+
 #include "model/commands/point_commands.h"
 #include "model/commands/scan_transform.h"
 #include "model/error.h"
@@ -38,6 +40,8 @@ ScanLayerId openScanFile(Session& s, const std::string& path, bool asMesh) {
     layer.sourcePath = path;
     if (asMesh)
         layer.mesh = std::make_shared<const Mesh>(readMesh(path));
+    else if (isCopcFile(path))  // the root node now; the scan view streams the rest (app/copc_streaming.h)
+        layer.cloud = std::make_shared<const PointCloud>(copcRootCloud(path));
     else
         layer.cloud = std::make_shared<const PointCloud>(readPointCloud(path));
     if (layer.cloud && layer.cloud->empty()) throw ParseError(path, "", "the file holds no points");
@@ -214,6 +218,14 @@ void registerScanActions(ActionRegistry& r) {
     r.add({"open-mesh", "Open mesh…", "open-mesh PATH", "Reads a mesh file (OBJ, OFF, PLY, CityGML, CityJSON) as a new scan layer.", "",
            OpCategory::None, nullptr, [](Session& s, const ActionArgs& a) {
                openScanFile(s, a.filePath(a.word(0, "path")), true);
+           }});
+    r.add({"scan-load-full", "Load every point of a COPC scan", "scan-load-full [layer=ID]",
+           "Replaces a streamed COPC layer's points (coarse levels within the view's budget) by every point of its file, "
+           "for facade-split, scan-icp and export. Not an undo step; refused once points were selected, hidden or deleted.",
+           "", OpCategory::None, nullptr, [](Session& s, const ActionArgs& a) {
+               const ScanLayerId id = targetCloudLayer(s, a);
+               const std::size_t n = loadFullCopc(s.document(), id);
+               report(s.document().scans().get(id).name + ": all " + std::to_string(n) + " points loaded");
            }});
     r.add({"scan-close", "Close scan layer", "scan-close [layer=ID]", "Removes a scan layer (undoable).", "",
            OpCategory::None, [](const Session& s) { return !s.document().scans().empty(); },

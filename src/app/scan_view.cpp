@@ -53,7 +53,8 @@ bool layersBounds(const Document& doc, glm::dvec3& lo, glm::dvec3& hi, bool sele
 
 }  // namespace
 
-ScanView::ScanView(Studio& studio) : m_studio(studio) {
+ScanView::ScanView(Studio& studio)
+    : m_studio(studio), m_copc([this](const std::string& line) { m_studio.log(LogEntry::Info, line); }) {
     // scan-icp's RMS report goes to this studio's log (the registry has no studio to talk to).
     setScanActionLog([this](const std::string& line) { m_studio.log(LogEntry::Info, line); });
 }
@@ -65,16 +66,28 @@ ScanView::~ScanView() {
 
 bool ScanView::animating() const {
     if (m_picking && !m_picking->ready() && !m_pickLayers.empty()) return true;  // progress shown
+    if (m_pickStale || m_copc.busy()) return true;
     return m_lastMotion >= 0.0 && nowSeconds() - m_lastMotion < kRestDelay + 0.1;
 }
 
-void ScanView::syncPicking() {
+void ScanView::syncPicking(bool wait) {
     const ScanLayers& scans = m_studio.session().document().scans();
     std::vector<ScanLayerId> ids;
-    for (const auto& l : scans.all()) ids.push_back(l.id);
-    if (ids == m_pickLayers && m_picking) return;
+    std::vector<const void*> geometry;
+    for (const auto& l : scans.all()) {
+        ids.push_back(l.id);
+        geometry.push_back(l.cloud ? static_cast<const void*>(l.cloud.get()) : static_cast<const void*>(l.mesh.get()));
+    }
+    if (ids == m_pickLayers && geometry == m_pickGeometry && m_picking) {
+        m_pickStale = false;
+        return;
+    }
+    m_pickStale = true;
+    if (!wait && m_picking && !m_picking->ready() && m_pickWorker.joinable()) return;
+    m_pickStale = false;
     if (m_pickWorker.joinable()) m_pickWorker.join();
     m_pickLayers = ids;
+    m_pickGeometry = geometry;
     m_picking = std::make_unique<render::PickingScene>();
     if (ids.empty()) return;
     m_picking->setOrigin(scans.all().front().origin());
@@ -98,7 +111,7 @@ void ScanView::syncPicking() {
 }
 
 bool ScanView::waitForPicking() {
-    syncPicking();
+    syncPicking(true);
     if (m_pickWorker.joinable()) m_pickWorker.join();
     return m_picking && m_picking->ready();
 }
@@ -158,7 +171,7 @@ ScanPick ScanView::describe(const render::PickResult& r) const {
 
 std::optional<ScanPick> ScanView::pickAtWindow(double x, double y) {
     syncPicking();
-    if (!m_picking || !m_picking->ready()) return std::nullopt;
+    if (m_pickStale || !m_picking || !m_picking->ready()) return std::nullopt;
     float scale = 1.0f, sy = 1.0f;
     if (GLFWwindow* w = glfwGetCurrentContext()) glfwGetWindowContentScale(w, &scale, &sy);
     const Document& doc = m_studio.session().document();
@@ -339,8 +352,8 @@ void ScanView::render(const render::ViewRect& rect, int) {
             restBudget = software ? 2000000 : 0;
         }
     }
-    const Document& doc = m_studio.session().document();
-    if (doc.revision() != m_revision) {
+    Document& doc = m_studio.session().document();
+    if (doc.revision() != m_revision || m_pickStale) {
         m_revision = doc.revision();
         syncPicking();
     }
@@ -354,9 +367,14 @@ void ScanView::render(const render::ViewRect& rect, int) {
         m_framed = true;
     }
     const bool moving = m_lastMotion >= 0.0 && nowSeconds() - m_lastMotion < kRestDelay;
+    const double aspect = rect.height > 0 ? double(rect.width) / rect.height : 1.0;
+    const std::size_t budget = streamBudget > 0 ? streamBudget : restBudget > 0 ? restBudget : 10000000;
+    if (m_copc.update(doc, m_camera, aspect, moving, budget)) {
+        m_revision = doc.revision();
+        syncPicking();
+    }
     m_settings.budget = moving ? movingBudget : restBudget;
     m_renderer->sync(doc.scans(), m_settings);
-    const double aspect = rect.height > 0 ? double(rect.width) / rect.height : 1.0;
     m_renderer->draw(doc.scans(), m_camera.view(m_renderer->origin()), m_camera.projection(aspect), m_settings);
 }
 
@@ -482,6 +500,7 @@ void ScanView::toolbar() {
     }
     ImGui::SameLine();
     if (ImGui::Button("Fit (F)")) fitToSelection();
+    m_copc.toolbar();
     if (m_picking && !m_picking->ready() && !m_pickLayers.empty()) {
         ImGui::SameLine();
         ImGui::ProgressBar(m_picking->progress(), ImVec2(120, 0), "picking BVH");
@@ -502,6 +521,7 @@ void ScanView::panel() {
             ImGui::Text("   selected %zu, hidden %zu, deleted %zu", l.countWith(kPointSelected), l.countWith(kPointHidden),
                         l.countWith(kPointDeleted));
     }
+    m_copc.panel();
     ImGui::Separator();
     const char* modes[] = {"RGB", "Intensity", "Height", "Normal", "Scalar field"};
     int mode = int(m_settings.colorMode);

@@ -12,7 +12,10 @@
 // Level of detail: while the camera moves (and 0.25 s after) each frame draws a prefix of the
 // LOD-ordered points (movingBudget); at rest it draws restBudget (0 = all). On llvmpipe the
 // defaults are 200 k / 2 M points, on a GPU all points in both cases.
+// COPC files stream (app/copc_streaming.h): coarse levels first within streamBudget, refined for
+// the view when the camera rests.
 
+#include "app/copc_streaming.h"
 #include "app/view.h"
 #include "model/actions/action_registry.h"
 #include "render/embree_picking.h"
@@ -76,9 +79,15 @@ public:
     const render::ViewRect& viewRect() const { return m_rect; }
     std::size_t drawnPoints() const { return m_renderer ? m_renderer->lastDrawnPoints() : 0; }
     std::size_t movingBudget = 0, restBudget = 0;  // set on first render from the GL renderer
+    /// Points a streamed COPC layer may hold; 0: restBudget, or 10 M when that is 0 (all).
+    std::size_t streamBudget = 0;
+    CopcStreaming& copcStreaming() { return m_copc; }
 
 private:
-    void syncPicking();
+    /// Rebuilds the picking scene when layers or their geometry changed. A build in flight is not
+    /// waited for unless `wait` (a streamed layer changes geometry every level): the scene is then
+    /// stale (picks miss) and rebuilt on a later frame.
+    void syncPicking(bool wait = false);
     render::PickCamera pickCamera() const;
     ScanPick describe(const render::PickResult& r) const;
     void registrationPanel();
@@ -96,6 +105,9 @@ private:
     std::unique_ptr<render::PickingScene> m_picking;
     std::thread m_pickWorker;
     std::vector<ScanLayerId> m_pickLayers;
+    std::vector<const void*> m_pickGeometry;  // the clouds/meshes the scene was built from
+    bool m_pickStale = false;
+    CopcStreaming m_copc;
 
     std::optional<ScanPick> m_pick;
     std::vector<ScanPick> m_measure;

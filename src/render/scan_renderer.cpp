@@ -121,6 +121,9 @@ struct ScanRenderer::CloudBuffers {
     PointColorMode colorMode = PointColorMode::Rgb;
     std::string scalarField;
     std::uint64_t stateVersion = ~0ull;
+    // The geometry uploaded (a streamed layer replaces it). Weak, so the address is not reused while
+    // the buffers exist and nothing is kept alive.
+    std::weak_ptr<const PointCloud> source;
     ~CloudBuffers() {
         GLuint b[3] = {positions, colors, states};
         glDeleteBuffers(3, b);
@@ -188,10 +191,12 @@ void ScanRenderer::sync(const ScanLayers& layers, const ScanDrawSettings& settin
         if (layer.isCloud()) {
             auto& slot = m_clouds[layer.id];
             const PointCloud& cloud = *layer.cloud;
+            if (slot && slot->source.lock() != layer.cloud) slot.reset();
             if (!slot) {
                 const auto t0 = std::chrono::steady_clock::now();
                 slot = std::make_unique<CloudBuffers>();
                 CloudBuffers& b = *slot;
+                b.source = layer.cloud;
                 b.order = lodOrder(cloud);
                 b.count = cloud.size();
                 const glm::dvec3 shift = cloud.origin - m_origin;

@@ -7,7 +7,8 @@
 // Upload policy: a layer's geometry is uploaded once, keyed by its layer id, in level-of-detail
 // order (algo/scan_tools.h lodOrder: any prefix is a uniform subsample). Colours are re-uploaded
 // only when the colour mode or scalar field changes, point states only when the layer's
-// stateVersion changes. Nothing is uploaded per frame. A layer's rigid transform
+// stateVersion changes; the geometry again only when the layer's cloud is replaced (a streamed
+// COPC layer, app/copc_streaming.h). Nothing is uploaded per frame. A layer's rigid transform
 // (ScanLayer::transform) is a per-layer model matrix, so registering a scan uploads nothing.
 //
 // Point budget: with `budget` > 0, draw() draws the first `budget` points of each cloud (split in
