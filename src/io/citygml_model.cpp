@@ -6,10 +6,16 @@
 // a geometry is called a "Solid" when its polygons form a closed surface (every edge used twice
 // after welding equal vertices), else a "MultiSurface".
 //
-// Malformed XML: libcitygml leaks the objects it has built when xerces gives up mid-document (it
-// holds them in raw pointers of its element parsers). The document is therefore checked for
-// well-formedness with libxml2's streaming reader first, which also gives the line and column of
-// the problem, so libcitygml only ever sees well-formed XML.
+// Leaks: libcitygml 2.4 leaks the model, objects and polygons it has built, and xerces' reader,
+// whenever citygml::load gives up by throwing (its element parsers hold them in raw pointers):
+// on malformed XML, and on well-formed documents whose structure its parsers do not expect (an
+// empty <bldg:boundedBy/>, a <gml:LinearRing> where a surface belongs, … — 60-140 kB a file).
+// Malformed XML is refused first by libxml2's streaming reader, which also gives the line and
+// column. Which well-formed structures make libcitygml throw is its parser's grammar, not
+// CityGML's schema, so instead of mirroring it, libcitygml first parses the document in a forked
+// child that only reports whether a model came back (probeInChild): a leak, or a crash, dies
+// with the child, and only a document the child read is parsed again in this process, where the
+// same deterministic parse then succeeds. The price is a second parse of every file.
 
 #include "io/city_formats.h"
 #include "io/io_detail.h"
@@ -27,7 +33,14 @@
 
 #include <libxml/xmlreader.h>
 
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
+#include <csignal>
+#include <cstring>
 #include <cstdlib>
 #include <map>
 #include <mutex>
@@ -37,7 +50,7 @@
 namespace fenestra::io_detail {
 namespace {
 
-class CollectingLogger : public citygml::CityGMLLogger {
+class CollectingLogger final : public citygml::CityGMLLogger {
 public:
     CollectingLogger() : CityGMLLogger(LOGLEVEL::LL_ERROR) {}
     void log(LOGLEVEL level, const std::string& message, const char*, int) const override {
@@ -373,6 +386,79 @@ struct Builder {
     }
 };
 
+/// What libcitygml made of the document in a forked child (see the top of this file).
+struct ProbeResult {
+    bool ran = false;     // false: no child could be started; the caller parses in process as before
+    bool parsed = false;  // citygml::load returned a model
+    std::string error;    // otherwise why not: the parser's last message, or how the child died
+};
+
+/// Why citygml::load failed: the parser's last error (it names the element, line and column),
+/// else its exception's text.
+std::string loadFailure(const CollectingLogger& logger, const char* what) {
+    const std::string err = logger.lastError();
+    if (!err.empty()) return err;
+    return what ? what : "cannot parse the document";
+}
+
+ProbeResult probeInChild(const std::string& path, const citygml::ParserParams& params) {
+    int fds[2];
+    if (pipe2(fds, O_CLOEXEC) != 0) return {};
+    const pid_t pid = fork();
+    if (pid < 0) {
+        close(fds[0]);
+        close(fds[1]);
+        return {};
+    }
+    if (pid == 0) {  // the child: one byte ('0' parsed, '1' not), then the reason; never returns
+        close(fds[0]);
+        std::string out = "1";
+        try {
+            auto logger = std::make_shared<CollectingLogger>();
+            try {
+                out = citygml::load(path, params, logger) ? "0" : "1" + loadFailure(*logger, nullptr);
+            } catch (const std::exception& e) {
+                out = "1" + loadFailure(*logger, e.what());
+            } catch (...) {  // xerces-c's own exception types
+                out = "1malformed document" + (logger->lastError().empty() ? std::string() : " (" + logger->lastError() + ")");
+            }
+        } catch (...) {
+            out = "1cannot parse the document";
+        }
+        for (std::size_t at = 0; at < out.size();) {
+            const ssize_t n = write(fds[1], out.data() + at, out.size() - at);
+            if (n < 0 && errno == EINTR) continue;
+            if (n <= 0) break;
+            at += static_cast<std::size_t>(n);
+        }
+        _exit(0);  // no atexit handlers, no LeakSanitizer pass: what libcitygml kept dies here
+    }
+    close(fds[1]);
+    std::string in;
+    char buf[512];
+    for (;;) {
+        const ssize_t n = read(fds[0], buf, sizeof buf);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) break;
+        in.append(buf, static_cast<std::size_t>(n));
+    }
+    close(fds[0]);
+    int status = 0;
+    pid_t w;
+    while ((w = waitpid(pid, &status, 0)) < 0 && errno == EINTR) {
+    }
+    ProbeResult r;
+    r.ran = true;
+    if (!in.empty()) {
+        r.parsed = in[0] == '0';
+        r.error = in.substr(1);
+    } else {  // the child died before it could answer
+        r.error = w == pid && WIFSIGNALED(status) ? "libcitygml crashed on the document (" + std::string(strsignal(WTERMSIG(status))) + ")"
+                                                  : "libcitygml stopped without an answer";
+    }
+    return r;
+}
+
 }  // namespace
 
 CityModel readCityGmlModel(const std::string& path) {
@@ -402,6 +488,12 @@ CityModel readCityGmlModel(const std::string& path) {
     params.tesselate = false;  // rings are kept as they are; libcitygml's tesselator needs GLU
     params.keepVertices = true;
     params.optimize = false;
+    // No other thread of ours is inside libcitygml while the probe forks (a lock it held would
+    // stay locked in the child), and the parse after it runs under the same lock.
+    static std::mutex libcitygmlMutex;
+    const std::lock_guard<std::mutex> libcitygmlLock(libcitygmlMutex);
+    if (const ProbeResult probe = probeInChild(path, params); probe.ran && !probe.parsed)
+        throw ParseError(path, "", "CityGML: " + probe.error);
     auto logger = std::make_shared<CollectingLogger>();
     std::shared_ptr<const citygml::CityModel> city;
     try {

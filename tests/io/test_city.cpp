@@ -1,6 +1,7 @@
 // CityGML (libcitygml) and CityJSON: semantic labels, LoD choice, holes as keyhole faces, the real
 // TUM LoD2 model when ../shared/data is present, and malformed files.
 
+#include "io/city_model_io.h"
 #include "io/mesh_io.h"
 #include "io_test_util.h"
 
@@ -126,6 +127,40 @@ TEST(CityGml, MalformedAndNotCityGml) {
     EXPECT_NE(messageOf<ParseError>([&] { readMesh(dir.file("broken.gml")); }).find("broken.gml: "), std::string::npos);
     writeBytes(dir.file("other.xml"), "<?xml version=\"1.0\"?><svg></svg>");
     EXPECT_NE(messageOf<ParseError>([&] { readMesh(dir.file("other.xml")); }).find("not a CityGML file"), std::string::npos);
+}
+
+// Well-formed XML whose structure libcitygml's parsers do not expect makes citygml::load throw,
+// and libcitygml then leaks what it had built (60-140 kB; issue 15): an empty <bldg:boundedBy/>, a
+// ring where a surface belongs. The reader must refuse each with the parser's message naming the
+// element (under FENESTRA_SANITIZE, LeakSanitizer fails this test if any of it leaked here), and
+// still read the intact file after them.
+TEST(CityGml, StructureLibcitygmlAbandonsIsRefusedWithoutLeaking) {
+    TempDir dir;
+    const std::string box = boxGml();
+    const std::string firstSurface = "<bldg:boundedBy>";
+    ASSERT_NE(box.find(firstSurface), std::string::npos);
+    struct Case {
+        const char* file;
+        std::string insert;
+        const char* element;
+    };
+    const Case cases[] = {{"empty_bounded_by.gml", "<bldg:boundedBy/>", "<bldg:boundedby>"},
+                          {"ring_for_surface.gml",
+                           "<bldg:boundedBy><bldg:WallSurface><bldg:lod2MultiSurface><gml:MultiSurface><gml:surfaceMember><gml:LinearRing/>"
+                           "</gml:surfaceMember></gml:MultiSurface></bldg:lod2MultiSurface></bldg:WallSurface></bldg:boundedBy>",
+                           "<gml:linearring>"}};
+    for (const Case& c : cases) {
+        std::string s = box;
+        s.insert(s.find(firstSurface), c.insert);
+        writeBytes(dir.file(c.file), s);
+        const std::string msg = messageOf<ParseError>([&] { readMesh(dir.file(c.file)); });
+        EXPECT_EQ(msg.rfind(dir.file(c.file) + ": CityGML: ", 0), 0u) << msg;
+        EXPECT_NE(msg.find(c.element), std::string::npos) << msg;
+        EXPECT_NE(msg.find("line 3"), std::string::npos) << msg;
+        EXPECT_NE(messageOf<ParseError>([&] { readCityModel(dir.file(c.file)); }).find(c.element), std::string::npos);
+    }
+    writeBytes(dir.file("box.gml"), box);
+    EXPECT_EQ(readMesh(dir.file("box.gml")).faces.size(), 6u);
 }
 
 TEST(CityGml, TumMainBuildingLod2) {
