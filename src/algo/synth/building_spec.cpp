@@ -41,8 +41,8 @@ public:
 
     void requireObject(const json& j, const std::string& field, std::initializer_list<const char*> allowed) const {
         if (!j.is_object()) typeError(field.empty() ? "(top level)" : field, "an object");
-        for (const auto& [key, value] : j.items()) {
-            (void)value;
+        for (const auto& item : j.items()) {
+            const std::string& key = item.key();  // not a structured binding: clang 14 cannot capture one in a lambda
             if (std::find_if(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; }) == allowed.end())
                 throw ParseError(m_source, "field " + join(field, key), "unknown field");
         }
