@@ -102,6 +102,7 @@ Studio::Studio(StudioOptions options)
     registerStudioActions(m_actions, *this);
     registerStudioViews(m_extensions);
     registerScanActions(m_actions);  // open-scan, open-mesh, scan-* (app/scan_actions.h)
+    registerCityActions(m_actions, *this);  // city-open, city-select, city-lidar (app/city_tile.h)
     loadRecent();
     m_lastAutosave = OperationLog::monotonicSeconds();
     if (m_options.offerRecovery && recoveryAvailable()) m_recoveryPrompt = true;
@@ -197,7 +198,9 @@ void Studio::invoke(const std::string& id) {
     } else if (id == "save-as") {
         prompt("Save project as", "", m_session.projectPath().empty() ? "facade.fenestra" : m_session.projectPath());
     } else if (id == "export-obj") {
-        prompt("Export OBJ to", "", "facade.obj");
+        prompt("Export model to (.obj or .glb)", "", "facade.obj");
+    } else if (id == "city-open") {
+        prompt("Open city model tile (.gml, .city.json, .jsonl)", "", "tile.city.json");
     } else if (id == "export-labels") {
         prompt("Export label map to", "", "labels.png");
     } else if (id == "group-create" || id == "sync-group-create") {

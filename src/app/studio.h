@@ -10,6 +10,7 @@
 // --screenshot, tests and benchmarks.
 
 #include "algo/algo_actions.h"
+#include "app/city_tile.h"
 #include "app/template_studio.h"
 #include "app/view.h"
 #include "render/engine.h"
@@ -80,6 +81,9 @@ public:
     /// Templates, sculpt preview and background jobs of issue 6 (app/template_studio.h).
     TemplateStudio& templateStudio() { return m_templateStudio; }
     const TemplateStudio& templateStudio() const { return m_templateStudio; }
+    /// The city model tile of the City view (app/city_tile.h, issue 13); empty until city-open.
+    CityTile& cityTile() { return m_cityTile; }
+    const CityTile& cityTile() const { return m_cityTile; }
 
     /// Runs a registry action; an error is logged (and shown in the status bar), never thrown.
     /// Returns whether it succeeded.
@@ -188,6 +192,7 @@ private:
     ActionRegistry m_actions;
     Session m_session;
     StudioExtensions m_extensions;
+    CityTile m_cityTile;
     std::deque<LogEntry> m_log;
     std::string m_status;
 

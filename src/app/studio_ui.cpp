@@ -89,6 +89,7 @@ void Studio::menuBar() {
     };
     if (ImGui::BeginMenu("File")) {
         item("open-file");
+        item("city-open");
         if (ImGui::BeginMenu("Open recent", !m_recent.empty())) {
             for (const std::string& r : m_recent)
                 if (ImGui::MenuItem(r.c_str())) openFile(r);
@@ -122,6 +123,8 @@ void Studio::menuBar() {
         item("autosplit-accept");
         item("autosplit-cancel");
         item("autosplit");
+        ImGui::Separator();
+        item("city-lidar");
         ImGui::EndMenu();
     }
     if (ImGui::BeginMenu("Templates")) {

@@ -1,5 +1,6 @@
 #include "io/scan_layer_io.h"
 
+#include "io/city_model_io.h"
 #include "io/mesh_io.h"
 #include "io/point_cloud_io.h"
 #include "model/error.h"
@@ -19,7 +20,7 @@ std::vector<std::string> resolveScanLayers(Document& doc) {
             layer.name = ref.name.empty() ? std::filesystem::path(ref.sourcePath).filename().string() : ref.name;
             layer.sourcePath = ref.sourcePath;
             if (ref.mesh)
-                layer.mesh = std::make_shared<const Mesh>(readMesh(ref.sourcePath));
+                layer.mesh = std::make_shared<const Mesh>(readMeshLayerFile(ref.sourcePath));
             else
                 layer.cloud = std::make_shared<const PointCloud>(readPointCloud(ref.sourcePath));
             applyScanLayerRef(layer, ref);
@@ -34,6 +35,24 @@ std::vector<std::string> resolveScanLayers(Document& doc) {
     doc.scans().pending() = std::move(stillPending);
     if (added) doc.touch();
     return problems;
+}
+
+std::string cityBuildingSource(const std::string& tilePath, const std::string& buildingId) { return tilePath + "#" + buildingId; }
+
+Mesh cityBuildingMesh(const CityModel& model, const std::string& id) { return mergeCoplanarFaces(cityObjectMesh(model, id)); }
+
+Mesh readMeshLayerFile(const std::string& source) {
+    const auto hash = source.rfind('#');
+    std::error_code ec;
+    if (hash == std::string::npos || std::filesystem::exists(source, ec)) return readMesh(source);
+    const std::string tile = source.substr(0, hash), id = source.substr(hash + 1);
+    if (!isCityModelFile(tile)) return readMesh(source);
+    const CityModel model = readCityModel(tile);
+    try {
+        return cityBuildingMesh(model, id);
+    } catch (const InvalidArgumentError& e) {
+        throw InvalidArgumentError(tile + ": building " + id + ": " + e.what());
+    }
 }
 
 }  // namespace fenestra

@@ -2,6 +2,7 @@
 // Loads the scan layers a project file names (ScanLayerRef, model/scan_layer.h): the model reads
 // projects without touching point-cloud files, and whoever can read them (the studio) calls this.
 
+#include "model/city_model.h"
 #include "model/document.h"
 
 #include <string>
@@ -13,5 +14,19 @@ namespace fenestra {
 /// that cannot be read stays pending (and is saved back as it was); its error message is returned.
 /// Does not touch the undo stack: this is part of opening the project.
 std::vector<std::string> resolveScanLayers(Document& doc);
+
+/// The file a mesh layer holding one building of a city model names: "TILE#ID" (the studio's
+/// City view makes such layers, app/city_tile.h).
+std::string cityBuildingSource(const std::string& tilePath, const std::string& buildingId);
+
+/// The coarse model of building `id` of `model`: it and its parts at their highest LoD
+/// (cityObjectMesh), coplanar faces merged, faceLabels kept — what `enhance --mesh TILE --building
+/// ID` sculpts. Throws InvalidArgumentError for an unknown id or a building without faces.
+Mesh cityBuildingMesh(const CityModel& model, const std::string& id);
+
+/// The mesh of a mesh layer's file: readMesh(source), or, when no file has that name and it reads
+/// "TILE#ID" with TILE a city model file, cityBuildingMesh of building ID. Throws what those throw
+/// (an unknown id as InvalidArgumentError naming the tile).
+Mesh readMeshLayerFile(const std::string& source);
 
 }  // namespace fenestra
