@@ -6,12 +6,12 @@
 // output must be absent or byte-identical to the output of an uninterrupted run.
 
 #include "cli_runner.h"
+#include "common/big_project.h"
 #include "common/document_compare.h"
 #include "common/kill_harness.h"
 #include "common/temp_dir.h"
 
 #include "model/atomic_file.h"
-#include "model/editing.h"
 #include "model/project_file.h"
 #include "model/session.h"
 
@@ -26,26 +26,6 @@ using namespace fenestra::test;
 namespace fs = std::filesystem;
 
 namespace {
-
-/// A project of 101 × 100 + 1 shapes (several MB of JSON, so its save takes milliseconds).
-void writeBigProject(const std::string& path, const std::string& imagePath) {
-    Session s;
-    Facade f;
-    f.name = "big";
-    f.imagePath = imagePath;
-    f.imageWidth = 480;
-    f.imageHeight = 360;
-    const NodeId root = addFacade(s.undoStack(), f);
-    std::vector<double> rel;
-    for (int i = 1; i < 100; ++i) rel.push_back(i / 100.0);
-    splitRelative(s.undoStack(), {root}, SplitDirection::Horizontal, rel, "rows");
-    splitRelative(s.undoStack(), s.document().tree().shape(root).children, SplitDirection::Vertical, rel, "columns");
-    AttributeEdit e;
-    e.semantic = SemanticClass::Window;
-    e.extraSet = {{"note", "kill test"}};
-    setAttributes(s.undoStack(), s.document().tree().leaves(root), e);
-    saveProject(s.document(), path);
-}
 
 struct Tally {
     int kills = 0, insideWrite = 0, old = 0, fresh = 0, absent = 0;
@@ -90,6 +70,7 @@ TEST(KillSafety, RunKilledAnywhereLeavesTheProjectBeforeOrAfter) {
         const long delay = static_cast<long>(rng() % static_cast<unsigned>(inWrite ? writeUs * 3 / 2 : 400'000));
         const KillResult r = runAndKill(argv, project, inWrite ? delay : -1, delay, dir.file("log.txt"));
         if (r.exitedFirst) continue;
+        ASSERT_FALSE(r.sawInPlaceWrite) << "run modified " << project << " in place instead of renaming a complete file over it";
         ++t.kills;
         if (!atomicTempFiles(project).empty()) ++t.insideWrite;
         std::unique_ptr<Document> onDisk;
@@ -145,6 +126,7 @@ TEST(KillSafety, ConvertAndExportOutputsAreCompleteOrAbsent) {
             const long delay = static_cast<long>(rng() % static_cast<unsigned>(writeUs * 3 / 2));
             const KillResult r = runAndKill(w.argv, w.outputs[0], delay, 0, dir.file("log.txt"));
             if (r.exitedFirst) continue;
+            ASSERT_FALSE(r.sawInPlaceWrite) << w.name << " wrote " << w.outputs[0] << " in place";
             ++t.kills;
             if (!atomicTempFiles(w.outputs[0]).empty()) ++t.insideWrite;
             for (std::size_t k = 0; k < w.outputs.size(); ++k) {

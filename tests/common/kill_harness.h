@@ -2,7 +2,9 @@
 // Crash safety by killing real processes (issue 15): start a program, SIGKILL it at a chosen
 // moment — a delay after launch, or a delay after the atomic writer (model/atomic_file.h) created
 // its temporary file for a given target, which inotify reports the instant it happens — and let
-// the caller check what is on disk. POSIX/Linux only, like the rest of the test suite.
+// the caller check what is on disk. A writer that modifies the target itself (an in-place,
+// non-atomic write) also starts the clock, so such a write is killed midway and the caller's check
+// of the file sees it. POSIX/Linux only, like the rest of the test suite.
 
 #include <fcntl.h>
 #include <poll.h>
@@ -46,24 +48,28 @@ inline std::vector<std::string> atomicTempFiles(const std::filesystem::path& tar
 
 struct KillResult {
     bool exitedFirst = false;   // the process ended on its own before the kill
-    bool sawWrite = false;      // the writer's temporary file for the target appeared
+    bool sawWrite = false;      // the writer's temporary file for the target appeared (or the target was modified)
+    bool sawInPlaceWrite = false;  // the target itself was modified: a write that is not atomic
     double writeSeenSeconds = -1;  // when, after launch
 };
 
 /// Runs `argv` to its end; returns the life in microseconds of the atomic writer's temporary file
-/// for `target`, from its creation to its rename over the target (-1 if none was seen).
+/// for `target`, from its creation to its rename over the target (-1 if none was seen). With
+/// `killAtRenameSeconds` > 0 (a program that does not end by itself, like the studio) the process is
+/// killed right after that first rename, or after that many seconds without one.
 inline long microsecondsFromWriteToExit(const std::vector<std::string>& argv, const std::filesystem::path& target,
-                                        const std::string& logPath);
+                                        const std::string& logPath, double killAtRenameSeconds = 0);
 
 /// Runs `argv`; if `afterWriteStartUs` >= 0, kills `afterWriteStartUs` microseconds after the
-/// atomic writer created its temporary file for `target` (or at `timeoutSeconds` if it never
-/// does); else kills `afterLaunchUs` after launch. Waits for the process to end.
+/// atomic writer created its temporary file for `target` or the target was modified in place (or
+/// at `timeoutSeconds` if neither happens); else kills `afterLaunchUs` after launch. Waits for the
+/// process to end.
 inline KillResult runAndKill(const std::vector<std::string>& argv, const std::filesystem::path& target, long afterWriteStartUs,
                              long afterLaunchUs, const std::string& logPath, double timeoutSeconds = 60) {
     using Clock = std::chrono::steady_clock;
     KillResult r;
     const int in = ::inotify_init1(IN_NONBLOCK | IN_CLOEXEC);
-    if (in >= 0) ::inotify_add_watch(in, target.parent_path().c_str(), IN_CREATE);
+    if (in >= 0) ::inotify_add_watch(in, target.parent_path().c_str(), IN_CREATE | IN_MODIFY);
     const std::string prefix = ".~" + target.filename().string() + ".";
     const auto start = Clock::now();
     const pid_t pid = spawnProcess(argv, logPath);
@@ -80,7 +86,8 @@ inline KillResult runAndKill(const std::vector<std::string>& argv, const std::fi
                 const ssize_t n = ::read(in, buf, sizeof buf);
                 for (ssize_t off = 0; off < n;) {
                     const auto* ev = reinterpret_cast<const inotify_event*>(buf + off);
-                    if (ev->len && std::string(ev->name).rfind(prefix, 0) == 0) r.sawWrite = true;
+                    if (ev->len && (ev->mask & IN_CREATE) && std::string(ev->name).rfind(prefix, 0) == 0) r.sawWrite = true;
+                    if (ev->len && (ev->mask & IN_MODIFY) && ev->name == target.filename().string()) r.sawWrite = r.sawInPlaceWrite = true;
                     off += static_cast<ssize_t>(sizeof(inotify_event) + ev->len);
                 }
             } else if (exited()) {
@@ -114,13 +121,14 @@ inline KillResult runAndKill(const std::vector<std::string>& argv, const std::fi
 }
 
 inline long microsecondsFromWriteToExit(const std::vector<std::string>& argv, const std::filesystem::path& target,
-                                        const std::string& logPath) {
+                                        const std::string& logPath, double killAtRenameSeconds) {
     // The window is the temporary file's life: created (IN_CREATE) until renamed over the target
     // (IN_MOVED_FROM), both seen by inotify as they happen.
     using Clock = std::chrono::steady_clock;
     const int in = ::inotify_init1(IN_NONBLOCK | IN_CLOEXEC);
     ::inotify_add_watch(in, target.parent_path().c_str(), IN_CREATE | IN_MOVED_FROM);
     const std::string prefix = ".~" + target.filename().string() + ".";
+    const auto start = Clock::now();
     const pid_t pid = spawnProcess(argv, logPath);
     Clock::time_point created{}, renamed{};
     bool seenCreate = false, seenRename = false, done = false;
@@ -141,8 +149,10 @@ inline long microsecondsFromWriteToExit(const std::vector<std::string>& argv, co
         } else {
             int status = 0;
             done = ::waitpid(pid, &status, WNOHANG) == pid;
+            if (!done && killAtRenameSeconds > 0 && std::chrono::duration<double>(Clock::now() - start).count() > killAtRenameSeconds) break;
         }
     }
+    if (!done && killAtRenameSeconds > 0) ::kill(pid, SIGKILL);
     if (!done) {
         int status = 0;
         ::waitpid(pid, &status, 0);
