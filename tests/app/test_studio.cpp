@@ -4,6 +4,7 @@
 #include "app/studio.h"
 
 #include "algo/photo/facade_generator.h"
+#include "common/feature_coverage.h"
 #include "common/small_facade.h"
 #include "model/atomic_file.h"
 #include "model/project_file.h"
@@ -16,6 +17,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -87,9 +89,21 @@ TEST(ScriptedFlow, ManualSplitsAndScreenshot) {
     EXPECT_EQ(at(*d, "0/0").rect.h, 120);
     EXPECT_EQ(at(*d, "0/1").splitDirection, SplitDirection::Vertical);
     EXPECT_EQ(at(*d, "0/1/0").rect.w, 200);
-    const ImageRgb8 shot = loadImage((workDir() / "split.png").string());
-    EXPECT_EQ(shot.width, 900);
-    EXPECT_EQ(shot.height, 600);
+    // The screenshot shows the two lines where the façade view puts them: against a screenshot of
+    // the unsplit façade, the pixels that changed inside the façade view lie on the horizontal line
+    // y = 120 and the vertical line x = 200 below it (Camera2D::toScreen of the fitted view).
+    ASSERT_TRUE(runScriptAndLoad("nosplit", ""));
+    const ImageRgb8 shot = loadImage((workDir() / "split.png").string()), plain = loadImage((workDir() / "nosplit.png").string());
+    ASSERT_EQ(shot.width, 900);
+    ASSERT_EQ(shot.height, 600);
+    const render::ViewRect v = StudioLayout::compute(900, 600, false).primary;
+    render::Camera2D cam;
+    cam.fit(480, 360, v);
+    const std::vector<std::pair<Vec2, Vec2>> lines = {{cam.toScreen({0, 120}, v), cam.toScreen({480, 120}, v)},
+                                                      {cam.toScreen({200, 120}, v), cam.toScreen({200, 360}, v)}};
+    const test::Coverage c = test::featureCoverage(shot, plain, lines, v.x, v.y, v.x + v.width, v.y + v.height);
+    EXPECT_GE(c.covered, 0.95) << "a split line is missing from the screenshot along part of its length";
+    EXPECT_LE(c.offFeature, c.onFeature / 50) << "pixels changed away from the split lines (" << c.onFeature << " on them)";
 }
 
 TEST(ScriptedFlow, SyncSplitActsOnEveryMember) {
@@ -165,10 +179,28 @@ TEST(StudioInProcess, ShortcutsAutosaveAndRecovery) {
     EXPECT_EQ(again.session().document().tree().size(), 3u);
     again.discardRecovery();
     EXPECT_FALSE(again.recoveryAvailable());
-    // A frame renders offscreen with the preview beside the façade.
+    // A frame renders offscreen with the preview beside the façade: the right half of the central
+    // area (StudioLayout's secondary rectangle) shows the preview's background colour (0.20, 0.22,
+    // 0.26) around the drawn model, which it did not before the preview was turned on.
+    const ImageRgb8 before = again.renderOffscreen(2);
     ASSERT_TRUE(again.runLine("view-preview on"));
     const ImageRgb8 img = again.renderOffscreen(2);
-    EXPECT_EQ(img.width, 800);
+    ASSERT_EQ(img.width, 800);
+    ASSERT_EQ(img.height, 600);
+    const render::ViewRect sec = StudioLayout::compute(800, 600, true).secondary;
+    auto isPreviewBackground = [](const std::uint8_t* p) { return std::abs(p[0] - 51) <= 4 && std::abs(p[1] - 56) <= 4 && std::abs(p[2] - 66) <= 4; };
+    auto shareInSecondary = [&](const ImageRgb8& im, bool background) {
+        long n = 0;
+        for (int y = sec.y; y < sec.y + sec.height; ++y)
+            for (int x = sec.x; x < sec.x + sec.width; ++x) n += isPreviewBackground(im.at(x, y)) == background;
+        return static_cast<double>(n) / (static_cast<double>(sec.width) * sec.height);
+    };
+    EXPECT_TRUE(isPreviewBackground(img.at(sec.x + 3, sec.y + sec.height - 4))) << "the preview's corner is not its background";
+    EXPECT_GT(shareInSecondary(img, true), 0.05) << "no preview background beside the façade view";
+    // The framed model, textured with the photo, in the middle of it (9 % of the rectangle here).
+    EXPECT_FALSE(isPreviewBackground(img.at(sec.x + sec.width / 2, sec.y + sec.height / 2))) << "no model in the middle of the preview";
+    EXPECT_GT(shareInSecondary(img, false), 0.05) << "the preview shows no model";
+    EXPECT_LT(shareInSecondary(before, true), 0.01) << "the preview's background was there before it was turned on";
 }
 
 TEST(StudioInProcess, RectifyMapsAQuadrilateralOntoARectangle) {

@@ -7,6 +7,7 @@
 #include "algo/algo_actions.h"
 #include "algo/image_cache.h"
 #include "algo/photo/facade_generator.h"
+#include "common/feature_coverage.h"
 #include "common/small_facade.h"
 #include "render/engine.h"
 #include "render/facade_renderer.h"
@@ -62,50 +63,11 @@ struct Scene {
     }
 };
 
-struct Coverage {
-    int onFeature = 0;     // changed pixels within 2 px of the expected segment
-    int offFeature = 0;    // changed pixels elsewhere
-    double covered = 0.0;  // fraction of the segment's screen length with a changed pixel beside it
-};
-
-double distanceToSegment(Vec2 p, Vec2 a, Vec2 b) {
-    const double dx = b.x - a.x, dy = b.y - a.y, len2 = dx * dx + dy * dy;
-    const double t = len2 > 0 ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / len2, 0.0, 1.0) : 0.0;
-    return std::hypot(p.x - (a.x + t * dx), p.y - (a.y + t * dy));
-}
-
 /// Where `with` differs from `without`, relative to the screen segments of façade segments `segs`.
-Coverage compare(const ImageRgb8& with, const ImageRgb8& without, const Scene& s, const std::vector<std::pair<Vec2, Vec2>>& segs) {
+test::Coverage compare(const ImageRgb8& with, const ImageRgb8& without, const Scene& s, const std::vector<std::pair<Vec2, Vec2>>& segs) {
     std::vector<std::pair<Vec2, Vec2>> screen;
     for (const auto& [a, b] : segs) screen.emplace_back(s.cam.toScreen(a, s.view), s.cam.toScreen(b, s.view));
-    auto changed = [&](int x, int y) {
-        if (x < 0 || y < 0 || x >= with.width || y >= with.height) return false;
-        const std::uint8_t *p = with.at(x, y), *q = without.at(x, y);
-        return std::abs(p[0] - q[0]) + std::abs(p[1] - q[1]) + std::abs(p[2] - q[2]) > 24;
-    };
-    Coverage c;
-    for (int y = 0; y < with.height; ++y)
-        for (int x = 0; x < with.width; ++x) {
-            if (!changed(x, y)) continue;
-            double d = 1e9;
-            for (const auto& [a, b] : screen) d = std::min(d, distanceToSegment({x + 0.5, y + 0.5}, a, b));
-            (d <= 2.0 ? c.onFeature : c.offFeature)++;
-        }
-    int samples = 0, hit = 0;
-    for (const auto& [a, b] : screen) {
-        const int n = static_cast<int>(std::hypot(b.x - a.x, b.y - a.y));
-        for (int i = 2; i < n - 2; ++i) {
-            const double t = static_cast<double>(i) / n;
-            const int x = static_cast<int>(a.x + t * (b.x - a.x)), y = static_cast<int>(a.y + t * (b.y - a.y));
-            bool any = false;
-            for (int dy = -2; dy <= 2 && !any; ++dy)
-                for (int dx = -2; dx <= 2 && !any; ++dx) any = changed(x + dx, y + dy);
-            ++samples;
-            hit += any;
-        }
-    }
-    c.covered = samples ? static_cast<double>(hit) / samples : 0.0;
-    return c;
+    return test::featureCoverage(with, without, screen);
 }
 
 }  // namespace
@@ -115,7 +77,7 @@ TEST(RenderFeatures, SplitPreviewLineIsDrawnWhereTheCursorSplitWouldGo) {
     FacadeViewState st;
     const ImageRgb8 without = s.render(st);
     st.previewLine = std::make_pair(Vec2{0, 300}, Vec2{480, 300});
-    const Coverage c = compare(s.render(st), without, s, {{{0, 300}, {480, 300}}});
+    const test::Coverage c = compare(s.render(st), without, s, {{{0, 300}, {480, 300}}});
     EXPECT_GE(c.covered, 0.95) << "the 1-pixel preview line is missing along part of its length";
     EXPECT_GE(c.onFeature, 300);
     EXPECT_LE(c.offFeature, 10) << "pixels changed away from y = 300";
@@ -128,7 +90,7 @@ TEST(RenderFeatures, SplitLinesAreDrawnAtTheSplitPositions) {
     s.run("split", {{"0"}, {{"dir", "h"}, {"at", "108"}}, {}});
     s.run("split", {{"0/1"}, {{"dir", "v"}, {"at", "120"}}, {}});
     // The horizontal line across the façade and the vertical one in the lower part (y 108 … 360).
-    const Coverage c = compare(s.render(st), without, s, {{{0, 108}, {480, 108}}, {{120, 108}, {120, 360}}});
+    const test::Coverage c = compare(s.render(st), without, s, {{{0, 108}, {480, 108}}, {{120, 108}, {120, 360}}});
     EXPECT_GE(c.covered, 0.95);
     EXPECT_LE(c.offFeature, static_cast<int>(0.02 * c.onFeature)) << "changes away from the two split lines";
 }
@@ -144,11 +106,11 @@ TEST(RenderFeatures, SelectionOutlineSurroundsTheSelectedShape) {
     // check is that the outline is there: along the two borders of the shape inside the façade
     // (the other two lie on the façade's own border).
     const ImageRgb8 with = s.render(st);
-    const Coverage top = compare(with, without, s, {{{120, 108}, {480, 108}}});
-    const Coverage left = compare(with, without, s, {{{120, 108}, {120, 360}}});
+    const test::Coverage top = compare(with, without, s, {{{120, 108}, {480, 108}}});
+    const test::Coverage left = compare(with, without, s, {{{120, 108}, {120, 360}}});
     EXPECT_GE(top.covered, 0.95) << "the outline is missing along the top border of the selected shape";
     EXPECT_GE(left.covered, 0.95) << "the outline is missing along the left border of the selected shape";
     // And it is not a shift of the whole view: a line 20 px inside the shape is not outlined.
-    const Coverage inside = compare(with, without, s, {{{140, 128}, {460, 128}}});
+    const test::Coverage inside = compare(with, without, s, {{{140, 128}, {460, 128}}});
     EXPECT_LT(inside.onFeature, top.onFeature / 4);
 }
