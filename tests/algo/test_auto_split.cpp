@@ -206,7 +206,13 @@ TEST(AutoSplit, BadInputIsRefused) {
     AutoSplitParams k4;
     k4.k = 4;
     EXPECT_THROW(autoSplit(img, std::span(&thin, 1), SplitDirection::Horizontal, k4), InvalidArgumentError);
-    EXPECT_NO_THROW(autoSplit(img, std::span(&thin, 1), SplitDirection::Vertical, k4));
+    // … but across them (200 columns) it is a region: the strip lies in the plain wall above the
+    // window, so the answer is one segment, no split.
+    const SplitResult across = autoSplit(img, std::span(&thin, 1), SplitDirection::Vertical, k4);
+    ASSERT_EQ(across.regions.size(), 1u);
+    EXPECT_TRUE(across.regions[0].splits.empty());
+    EXPECT_EQ(across.regions[0].segmentLabels, std::vector<int>{0});
+    EXPECT_EQ(across.rowLabels.size(), 200u);
     AutoSplitParams bad;
     bad.k = 0;
     const PixelRect whole{0, 0, 200, 150};
@@ -221,7 +227,11 @@ TEST(AutoSplit, BadInputIsRefused) {
     const PixelRect oneRow{0, 5, 200, 1};
     AutoSplitParams k1;
     k1.k = 1;
-    EXPECT_NO_THROW(autoSplit(img, std::span(&oneRow, 1), SplitDirection::Horizontal, k1));
+    const SplitResult one = autoSplit(img, std::span(&oneRow, 1), SplitDirection::Horizontal, k1);
+    ASSERT_EQ(one.regions.size(), 1u);
+    EXPECT_TRUE(one.regions[0].splits.empty());
+    EXPECT_EQ(one.regions[0].segmentLabels, std::vector<int>{0});
+    EXPECT_EQ(one.rowLabels, std::vector<int>{0});
     EXPECT_THROW(autoSplit(img, std::span(&oneRow, 1), SplitDirection::Horizontal, ok), InvalidArgumentError);
 }
 

@@ -17,11 +17,16 @@
 
 #include <sys/wait.h>
 
+#include <array>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
+#include <sstream>
 #include <thread>
+#include <vector>
 
 using namespace fenestra;
 
@@ -45,6 +50,50 @@ StudioOptions quietOptions() {
 std::size_t placedCount(const Document& d) {
     std::size_t n = 0;
     d.tree().forEach([&](const Shape& s) { n += s.attributes.templateAssignment.has_value(); });
+    return n;
+}
+
+// What enhance promises of its OBJ: a closed mesh (every edge, by vertex position, shared by
+// exactly two faces), with the windows carved in (more faces than the coarse model's).
+struct ObjMesh {
+    int faces = 0;
+    int openEdges = 0;  // edges used by other than two faces
+};
+ObjMesh readObjClosure(const std::string& path) {
+    std::ifstream in(path);
+    std::vector<std::array<long long, 3>> v;
+    std::map<std::pair<std::array<long long, 3>, std::array<long long, 3>>, int> edges;
+    ObjMesh m;
+    for (std::string line; std::getline(in, line);) {
+        std::istringstream ls(line);
+        std::string tag;
+        ls >> tag;
+        if (tag == "v") {
+            double x = 0, y = 0, z = 0;
+            ls >> x >> y >> z;
+            v.push_back({std::llround(x * 1e5), std::llround(y * 1e5), std::llround(z * 1e5)});
+        } else if (tag == "f") {
+            std::vector<std::array<long long, 3>> poly;
+            for (std::string w; ls >> w;) {
+                const long i = std::stol(w.substr(0, w.find('/')));
+                poly.push_back(v.at(static_cast<std::size_t>(i > 0 ? i - 1 : static_cast<long>(v.size()) + i)));
+            }
+            ++m.faces;
+            for (std::size_t k = 0; k < poly.size(); ++k) {
+                auto a = poly[k], b = poly[(k + 1) % poly.size()];
+                if (b < a) std::swap(a, b);
+                ++edges[{a, b}];
+            }
+        }
+    }
+    for (const auto& [e, n] : edges) m.openEdges += n != 2;
+    return m;
+}
+
+int coarseFaces() {
+    std::ifstream in(kMesh);
+    int n = 0;
+    for (std::string line; std::getline(in, line);) n += line.rfind("f ", 0) == 0;
     return n;
 }
 
@@ -93,7 +142,9 @@ TEST(TemplateStudio, EnhanceInTheBackgroundAssignFitAndLiveDepth) {
     ASSERT_GE(d.facades().size(), 1u);
     const std::size_t placed = placedCount(d);
     EXPECT_GT(placed, 10u);
-    EXPECT_TRUE(std::filesystem::exists(dir.file("detailed.obj")));
+    const ObjMesh detailed = readObjClosure(dir.file("detailed.obj"));
+    EXPECT_EQ(detailed.openEdges, 0) << "the enhanced OBJ is not closed";
+    EXPECT_GT(detailed.faces, coarseFaces() + 4 * static_cast<int>(placed)) << "the windows are not carved into the OBJ";
     ASSERT_TRUE(st.runLine("undo"));
     EXPECT_EQ(d.facades().size(), 0u);
     EXPECT_EQ(placedCount(d), 0u);
@@ -276,7 +327,9 @@ TEST(TemplateStudio, ScriptedEnhanceThroughTheBinary) {
     EXPECT_GE(doc->facades().size(), 1u);
     EXPECT_EQ(doc->templates().size(), 2u);
     EXPECT_GT(placedCount(*doc), 10u);
-    EXPECT_TRUE(std::filesystem::exists(dir.file("detailed.obj")));
+    const ObjMesh detailed = readObjClosure(dir.file("detailed.obj"));
+    EXPECT_EQ(detailed.openEdges, 0) << "the enhanced OBJ is not closed";
+    EXPECT_GT(detailed.faces, coarseFaces() + 4 * static_cast<int>(placedCount(*doc))) << "the windows are not carved into the OBJ";
 }
 
 // The facility on its own: a finished job hands over its apply exactly once, a cancelled one

@@ -5,6 +5,7 @@
 #include "cli_runner.h"
 
 #include "model/atomic_file.h"
+#include "model/project_file.h"
 
 #include "common/temp_dir.h"
 
@@ -14,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <utility>
@@ -150,7 +152,34 @@ TEST(CliFacadeSplit, GroundFloorFlagAndProject) {
     ASSERT_FALSE(j["walls"].empty());
     EXPECT_EQ(j["walls"][0]["floors"][0]["kind"], "ground");
     EXPECT_FALSE(j["walls"][0]["floors"][0]["replicated"].get<bool>());
-    EXPECT_TRUE(std::filesystem::exists(d.file("sub/p.fenestra")));
+    // The project holds one façade per wall, on the wall's raster written beside it, and its floor
+    // bands carry what the JSON says: as many bands as floors, one of them the ground floor.
+    const auto doc = loadProject(d.file("sub/p.fenestra"));
+    ASSERT_EQ(doc->facades().size(), j["walls"].size());
+    const Facade& f = doc->facades()[0];
+    EXPECT_EQ(std::filesystem::path(f.imagePath).filename(), "p_wall_0.png");
+    // The PNG's IHDR (width, height big-endian at bytes 16-23), read here without Fenestra's decoder.
+    const std::string png = readFile(f.imagePath);
+    ASSERT_GE(png.size(), 24u);
+    auto be32 = [&](std::size_t at) {
+        return (std::uint32_t(std::uint8_t(png[at])) << 24) | (std::uint32_t(std::uint8_t(png[at + 1])) << 16) |
+               (std::uint32_t(std::uint8_t(png[at + 2])) << 8) | std::uint32_t(std::uint8_t(png[at + 3]));
+    };
+    EXPECT_EQ(png.substr(1, 3), "PNG");
+    EXPECT_EQ(be32(16), static_cast<std::uint32_t>(f.imageWidth));
+    EXPECT_EQ(be32(20), static_cast<std::uint32_t>(f.imageHeight));
+    int bands = 0, ground = 0;
+    doc->tree().forEach([&](const Shape& s) {
+        const auto kind = s.attributes.extra.find("kind");
+        if (kind == s.attributes.extra.end() || kind->second == "outside" || doc->facadeIndexOf(s.id) != 0) return;
+        ++bands;
+        if (kind->second == "ground") {
+            ++ground;
+            EXPECT_EQ(s.attributes.extra.at("replicated"), "false");
+        }
+    });
+    EXPECT_EQ(bands, static_cast<int>(j["walls"][0]["floors"].size()));
+    EXPECT_EQ(ground, 1);
 }
 
 TEST(CliFacadeSplit, BadInputGivesOneLineAndTheExitCode) {

@@ -136,8 +136,25 @@ TEST(CliRun, TheBundledSampleSessionRuns) {
     const CliResult r = runCli("run " + d.file("sample.fenestra") + " " + std::string(FENESTRA_SOURCE_DIR) + "/assets/sample_session.txt --json");
     ASSERT_EQ(r.exitCode, 0) << r.output;
     const auto doc = loadProject(d.file("sample.fenestra"));
-    EXPECT_GT(doc->tree().size(), 50u);
-    bool hasSync = false;
-    for (const auto& g : doc->groups()) hasSync |= g.sync;
-    EXPECT_TRUE(hasSync);
+    // What the script builds: the sync-group of the 24 pane columns, each split by the one synced
+    // manual split into head / glass / sill with the attributes the script sets; the 48 heads and
+    // sills in "sills-and-heads".
+    const Group& panes = doc->groupByName("panes");
+    EXPECT_TRUE(panes.sync);
+    ASSERT_EQ(panes.members.size(), 24u);
+    for (NodeId m : panes.members) {
+        const Shape& pane = doc->tree().shape(m);
+        ASSERT_EQ(pane.children.size(), 3u) << "pane " << m;
+        EXPECT_EQ(pane.attributes.semantic, SemanticClass::Window);
+        const Shape &head = doc->tree().shape(pane.children[0]), &glass = doc->tree().shape(pane.children[1]),
+                    &sill = doc->tree().shape(pane.children[2]);
+        EXPECT_EQ(head.attributes.semantic, SemanticClass::Frame);
+        EXPECT_EQ(glass.attributes.semantic, SemanticClass::Glass);
+        EXPECT_EQ(glass.attributes.depth, -14.0);
+        EXPECT_EQ(sill.attributes.semantic, SemanticClass::Frame);
+        EXPECT_EQ(sill.attributes.depth, 3.0);
+    }
+    const Group& sillsAndHeads = doc->groupByName("sills-and-heads");
+    EXPECT_FALSE(sillsAndHeads.sync);
+    EXPECT_EQ(sillsAndHeads.members.size(), 48u);
 }
