@@ -4,7 +4,9 @@
 // one-node Slurm cluster (scripts/slurm-cluster.sh). Prints wall times, per-job overhead (process
 // wall time minus the enhance stages the job reports), peak memory per job, and beside them the
 // baselines of the same run: the enhance work itself summed over the buildings (what one core
-// needs without any job machinery) and the start-up of an empty `fenestra-cli --version`.
+// needs without any job machinery) and the start-up of an empty `fenestra-cli --version`. Then the
+// tiles converted to COPC and planned from box queries (all buildings, and the middle one alone),
+// beside the LAZ plan of the same run, with the bytes the COPC plan read.
 //
 //   bench_city [--buildings N] [--points P] [--jobs J] [--no-slurm] [--keep DIR]
 // Issue 14's targets: 20 buildings ≈ 20 M points through `city run -j 2` in ≤ 60 s planning
@@ -14,6 +16,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -135,6 +138,40 @@ int main(int argc, char** argv) {
     std::printf("%-44s %10.3f   baseline: empty process start\n", "fenestra-cli --version", empty);
     std::printf("%-44s %10.3f   mean %.3f; target <= 0.2 s\n", "per-job overhead (wall - enhance), max", lc.overheadMax, lc.overheadMean);
     std::printf("%-44s %10.0f MB target <= 1024 MB\n", "peak memory of a job", lc.rssMax);
+
+    // COPC: the same tiles converted (`convert x.laz x.copc.laz`, not counted), planned from box
+    // queries; all buildings and the middle one alone, each beside the LAZ plan of the same run.
+    const std::string copcDir = (dir / "copc").string();
+    fs::create_directories(copcDir);
+    double convert = 0.0;
+    for (const auto& t : summary.at("tiles")) {
+        const fs::path f = t.at("file").get<std::string>();
+        convert += timed(kCli + " convert " + f.string() + " " + copcDir + "/" + f.stem().string() + ".copc.laz > /dev/null");
+    }
+    const std::string copcPlanArgs = " city plan " + street + "/street.city.json --scans " + copcDir + " --templates " + templates + " --out ";
+    const std::string middle = " --buildings " + summary.at("buildings").at(summary.at("buildings").size() / 2).at("id").get<std::string>();
+    const auto copcRead = [](const std::string& jobDir) {
+        std::uint64_t read = 0, size = 0;
+        const nlohmann::json manifest = readJson(jobDir + "/manifest.json");
+        for (const auto& t : manifest.at("plan").at("tiles"))
+            if (t.contains("copc")) {
+                read += t.at("copc").at("bytes_read").get<std::uint64_t>();
+                size += t.at("copc").at("file_bytes").get<std::uint64_t>();
+            }
+        return std::pair<std::uint64_t, std::uint64_t>(read, size);
+    };
+    std::printf("%-44s %10.2f   (not counted)\n", "convert the tiles to COPC", convert);
+    for (const std::string& sel : {std::string(), middle}) {
+        const std::string lj = (dir / "plan-laz").string(), cj = (dir / "plan-copc").string();
+        fs::remove_all(lj);
+        fs::remove_all(cj);
+        const double tl = timed(kCli + planArgs + lj + sel + " > /dev/null");
+        const double tc = timed(kCli + copcPlanArgs + cj + sel + " > /dev/null");
+        const auto [read, size] = copcRead(cj);
+        const std::string what = sel.empty() ? "all buildings" : "one building";
+        std::printf("%-44s %10.2f   COPC read %.1f of %.1f MB (%.0f %%); baseline: LAZ plan %.2f s\n", ("city plan from COPC, " + what).c_str(), tc,
+                    read / 1e6, size / 1e6, 100.0 * read / std::max<std::uint64_t>(size, 1), tl);
+    }
 
     const bool haveSlurm = slurm && std::system("command -v sbatch >/dev/null 2>&1 && [ \"$(id -u)\" = 0 ]") == 0;
     if (haveSlurm) {

@@ -1,16 +1,19 @@
 // fenestra-cli convert IN OUT: point clouds to point formats, meshes to mesh formats, city models
 // to city-model formats (CityGML 2.0, CityJSON 2.0, CityJSONSeq, glTF binary), by extension.
 // --crop x0,y0,z0,x1,y1,z1 keeps the points inside a box (world coordinates, faces included); on a
-// COPC file only the octree nodes that meet the box are read, and --depth D stops at level D.
+// COPC file only the octree nodes that meet the box are read, and --depth D stops at level D. A point
+// cloud written to NAME.copc.laz becomes a COPC file.
 
 #include "cli/cli_command.h"
 #include "io/city_model_io.h"
 #include "io/file_format.h"
 #include "io/laz/copc.h"
+#include "io/laz/laz_point_cloud.h"
 #include "io/mesh_io.h"
 #include "io/point_cloud_io.h"
 #include "model/error.h"
 
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <iostream>
@@ -72,6 +75,21 @@ PointCloud cropCloud(const PointCloud& c, const laz::CopcBox& box) {
     return out;
 }
 
+/// A point cloud to OUT by its extension; a name ending in .copc.laz is written as COPC (an octree
+/// of chunks that box queries — `convert --crop`, `city plan` — read node by node).
+bool isCopcName(const std::string& path) {
+    const std::string tail = ".copc.laz";
+    if (path.size() < tail.size()) return false;
+    std::string end = path.substr(path.size() - tail.size());
+    for (char& c : end) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return end == tail;
+}
+
+void writeCloudOut(const std::string& path, const PointCloud& cloud) {
+    if (isCopcName(path)) laz::writeCopcPointCloud(path, cloud);
+    else writePointCloud(path, cloud);
+}
+
 /// City model to city model (CityGML, CityJSON, CityJSONSeq in; those and glTF out): every
 /// object, id, attribute and semantic surface is kept; a selection keeps the chosen buildings with
 /// their parts and installations.
@@ -108,7 +126,7 @@ int runConvert(const ConvertOptions& o) {
             if (laz::CopcReader::isCopc(o.in)) {
                 laz::CopcReader copc(o.in);
                 const PointCloud c = copc.toCloud(copc.query(box, o.depth), &info);
-                writePointCloud(o.out, c);
+                writeCloudOut(o.out, c);
                 const laz::CopcReadStats& st = copc.stats();
                 std::cout << "wrote " << o.out << ": " << c.size() << " points (COPC: " << st.nodesDecoded << " nodes decoded, "
                           << st.totalBytes() << " of " << copc.fileSize() << " bytes read)\n";
@@ -116,13 +134,13 @@ int runConvert(const ConvertOptions& o) {
             }
             if (o.depthGiven) throw InvalidArgumentError(o.in + ": --depth needs a COPC file (only COPC has octree levels)");
             const PointCloud c = cropCloud(readPointCloud(o.in, &info), box);
-            writePointCloud(o.out, c);
+            writeCloudOut(o.out, c);
             std::cout << "wrote " << o.out << ": " << c.size() << " points inside the crop box\n";
             return 0;
         }
         if (o.depthGiven) throw InvalidArgumentError("--depth applies with --crop only");
         const PointCloud c = readPointCloud(o.in, &info);
-        writePointCloud(o.out, c);
+        writeCloudOut(o.out, c);
         std::cout << "wrote " << o.out << ": " << c.size() << " points";
         if (info.droppedPoints) std::cout << " (" << info.droppedPoints << " with NaN coordinates dropped)";
         std::cout << "\n";
@@ -144,7 +162,7 @@ int runConvert(const ConvertOptions& o) {
 RunFunction setupConvert(CLI::App& sub) {
     auto o = std::make_shared<ConvertOptions>();
     sub.add_option("in", o->in, "Input point cloud or mesh")->required();
-    sub.add_option("out", o->out, "Output file (.ply .xyz .txt .laz for clouds; .obj .off .ply for meshes; .city.json .jsonl .gml .glb for city models)")
+    sub.add_option("out", o->out, "Output file (.ply .xyz .txt .laz .copc.laz for clouds; .obj .off .ply for meshes; .city.json .jsonl .gml .glb for city models)")
         ->required();
     sub.add_option("--building", o->buildings, "City models: convert only these buildings (ids, repeatable; 'all')");
     sub.add_flag("--merge-coplanar", o->mergeCoplanar, "Merge edge-connected coplanar mesh faces into polygons");

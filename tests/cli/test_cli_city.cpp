@@ -11,11 +11,15 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <array>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
+#include <iterator>
 #include <map>
 #include <sstream>
 #include <string>
@@ -34,6 +38,24 @@ nlohmann::json lastJson(const fenestra::test::CliResult& r) { return nlohmann::j
 nlohmann::json readJson(const std::string& path) {
     std::ifstream in(path);
     return nlohmann::json::parse(in);
+}
+
+// The points of a job's PLY as plan writes them (binary little-endian doubles x, y, z, world
+// coordinates), rounded to millimetres and sorted: a point set that does not depend on read order.
+std::vector<std::array<long long, 3>> pointSetOf(const std::string& ply) {
+    std::ifstream in(ply, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::size_t end = bytes.find("end_header\n");
+    EXPECT_NE(bytes.find("property double x\nproperty double y\nproperty double z\nend_header"), std::string::npos) << ply;
+    std::vector<std::array<long long, 3>> out;
+    if (end == std::string::npos) return out;
+    for (std::size_t at = end + 11; at + 24 <= bytes.size(); at += 24) {
+        double v[3];
+        std::memcpy(v, bytes.data() + at, sizeof v);
+        out.push_back({std::llround(v[0] * 1000), std::llround(v[1] * 1000), std::llround(v[2] * 1000)});
+    }
+    std::sort(out.begin(), out.end());
+    return out;
 }
 
 std::string templatesOf(const std::string& dir) {
@@ -337,38 +359,53 @@ TEST(CityRealData, NrwTileWithoutScansPassesEveryBuildingThroughUnchanged) {
     EXPECT_EQ(merged, converted);
 }
 
-// The 3D BAG Delft tile with the AHN3 airborne crops: the run finishes, and every building has a
-// state with a reason (airborne points are sparse on façades: none of these is enhanced). A few of
-// its jobs crash (SIGSEGV) or do not end within 20 minutes inside the enhance pipeline — found here,
-// not yet fixed: the runner records them failed with the signal or the --job-timeout, and the rest
-// of the city goes on.
+// The 3D BAG Delft tile with the AHN3 airborne crops: every job ends with a result — airborne points
+// are sparse on façades, so most buildings pass through, each with its reason. Three of these jobs
+// used to die with SIGSEGV or run past any time limit inside CGAL's Nef booleans (the coarse
+// model's nearly planar faces were triangulated into a non-manifold soup; a rectified model that
+// folds through itself went to Nef_polyhedron_3 unchecked): now no job fails or times out.
 TEST(CityRealData, DelftTileWithAirborneLazFinishesAndGivesEveryBuildingAReason) {
     const std::string model = kCityModels + "/3dbag/3dbag_v210908_tile5908_delft_99bldg.v2.city.json";
     const std::string scans = kCityModels + "/pointclouds";
     if (!fs::exists(model) || !fs::exists(scans)) GTEST_SKIP() << "shared data absent: " << model;
     TempDir t;
-    auto r = runCli("city plan " + model + " --scans " + scans + " --templates " + kSource + "/assets/templates/sample_window.offc --out " +
-                    t.file("jobs"));
+    const std::string tpl = " --templates " + kSource + "/assets/templates/sample_window.offc";
+    auto r = runCli("city plan " + model + " --scans " + scans + tpl + " --out " + t.file("jobs"));
     ASSERT_EQ(r.exitCode, 0) << r.output;
     const nlohmann::json m = readJson(t.file("jobs/manifest.json"));
     EXPECT_EQ(m.at("plan").at("points_read"), 848942);  // 640,510 + 208,432 AHN3 points
+    EXPECT_EQ(m.at("jobs").size(), 15u);
     EXPECT_EQ(m.at("jobs").size() + m.at("skipped").size(), 99u);
-    r = runCli("city run " + t.file("jobs") + " -j 2 --no-progress --json --job-timeout 20");
-    const nlohmann::json counts = lastJson(r);
-    EXPECT_EQ(counts.at("done").get<int>() + counts.at("failed").get<int>(), static_cast<int>(m.at("jobs").size())) << r.output;
-    EXPECT_EQ(counts.at("pending"), 0);
+    r = runCli("city run " + t.file("jobs") + " -j 2 --no-progress --json --job-timeout 60");
+    EXPECT_EQ(lastJson(r), (nlohmann::json{{"done", 15}, {"failed", 0}, {"pending", 0}, {"running", 0}})) << r.output;
     r = runCli("city merge " + t.file("jobs") + " --out " + t.file("merged.city.json") + " --json");
     ASSERT_EQ(r.exitCode, 0) << r.output;
     const nlohmann::json report = lastJson(r);
     ASSERT_EQ(report.at("buildings").size(), 99u);
+    int enhanced = 0;
     for (const auto& b : report.at("buildings")) {
-        EXPECT_TRUE(b.at("state") == "enhanced" || b.at("state") == "passed" || b.at("state") == "failed") << b.dump();
-        if (b.at("state") != "enhanced") EXPECT_FALSE(b.value("reason", std::string()).empty()) << b.dump();
-        if (b.at("state") == "failed") {
-            const std::string why = b.at("reason").get<std::string>();
-            EXPECT_TRUE(why.find("timed out after 20 s") != std::string::npos || why.find("killed by signal") != std::string::npos) << b.dump();
-        }
+        EXPECT_TRUE(b.at("state") == "enhanced" || b.at("state") == "passed") << b.dump();
+        if (b.at("state") == "enhanced") ++enhanced;
+        else EXPECT_FALSE(b.value("reason", std::string()).empty()) << b.dump();
     }
+    EXPECT_GE(enhanced, 1);
+
+    // The same crops as COPC: the plan gives every job the same points, reading part of the files.
+    fs::create_directories(t.file("copc"));
+    for (const char* crop : {"ahn3_delft_c37en1_crop", "ahn3_delft_c37en2_crop"})
+        ASSERT_EQ(runCli("convert " + scans + "/" + crop + ".laz " + t.file("copc/") + crop + ".copc.laz").exitCode, 0);
+    r = runCli("city plan " + model + " --scans " + t.file("copc") + tpl + " --out " + t.file("copc-jobs"));
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    const nlohmann::json c = readJson(t.file("copc-jobs/manifest.json"));
+    ASSERT_EQ(c.at("jobs").size(), m.at("jobs").size());
+    for (std::size_t j = 0; j < m.at("jobs").size(); ++j) {
+        const auto& ba = m.at("jobs").at(j).at("buildings").at(0);
+        const auto& bc = c.at("jobs").at(j).at("buildings").at(0);
+        EXPECT_EQ(ba.at("id"), bc.at("id"));
+        EXPECT_TRUE(pointSetOf(t.file("jobs/") + ba.at("points").get<std::string>()) == pointSetOf(t.file("copc-jobs/") + bc.at("points").get<std::string>()))
+            << ba.at("id");
+    }
+    EXPECT_LT(c.at("plan").at("points_read").get<double>(), 0.6 * 848942);  // measured: 369,340
 }
 
 }  // namespace
@@ -406,6 +443,56 @@ void writeLasWithCrs(const std::string& path, int epsg, double x, double y, doub
     std::string points(20 * static_cast<std::size_t>(n), '\0');
     for (int i = 0; i < n; ++i) u32(points, 20 * static_cast<std::size_t>(i), static_cast<std::uint32_t>(100 * i));  // X = 0.1 m · i
     std::ofstream(path, std::ios::binary) << h << vlr << points;
+}
+
+// A 16-building street scanned into one tile, converted to COPC (`convert x.laz x.copc.laz`): plan
+// queries each building's buffered box from the octree instead of decoding the tile, and every
+// building gets exactly the points the LAZ plan gives it; planning one building reads a small part
+// of the file (measured here: 25 % of the bytes, 36 of 191 nodes).
+TEST(CityCopc, CopcTilesGiveThePlanTheSamePointsReadingOnlyTheNodesItNeeds) {
+    TempDir t;
+    auto r = runCli("synth --street 16 --points 40000 --seed 5 --tile-size 1000 --out-dir " + t.file("street"));
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    fs::create_directories(t.file("copc"));
+    r = runCli("convert " + t.file("street/scans/tile_000.laz") + " " + t.file("copc/tile_000.copc.laz"));
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    const std::uintmax_t fileBytes = fs::file_size(t.file("copc/tile_000.copc.laz"));
+    const std::string model = t.file("street/street.city.json"), tpl = " --templates " + templatesOf(t.file("street"));
+    const nlohmann::json summary = readJson(t.file("street/street.json"));
+    const std::string id = summary.at("buildings").at(7).at("id");
+    const std::size_t scanned = summary.at("points");
+    for (const std::string& selection : {std::string(), " --buildings " + id}) {
+        const std::string lazJobs = t.file("laz" + std::to_string(selection.size())), copcJobs = t.file("copc" + std::to_string(selection.size()));
+        r = runCli("city plan " + model + " --scans " + t.file("street/scans") + tpl + " --out " + lazJobs + selection);
+        ASSERT_EQ(r.exitCode, 0) << r.output;
+        r = runCli("city plan " + model + " --scans " + t.file("copc") + tpl + " --out " + copcJobs + selection);
+        ASSERT_EQ(r.exitCode, 0) << r.output;
+        const nlohmann::json a = readJson(lazJobs + "/manifest.json"), b = readJson(copcJobs + "/manifest.json");
+        ASSERT_EQ(a.at("jobs").size(), selection.empty() ? 16u : 1u);
+        ASSERT_EQ(b.at("jobs").size(), a.at("jobs").size());
+        for (std::size_t j = 0; j < a.at("jobs").size(); ++j) {
+            const auto& ba = a.at("jobs").at(j).at("buildings").at(0);
+            const auto& bb = b.at("jobs").at(j).at("buildings").at(0);
+            ASSERT_EQ(ba.at("id"), bb.at("id"));
+            EXPECT_EQ(ba.at("point_count"), bb.at("point_count")) << ba.at("id");
+            const auto pa = pointSetOf(lazJobs + "/" + ba.at("points").get<std::string>());
+            const auto pb = pointSetOf(copcJobs + "/" + bb.at("points").get<std::string>());
+            EXPECT_GT(pa.size(), 20000u);
+            EXPECT_TRUE(pa == pb) << ba.at("id") << ": " << pa.size() << " LAZ points, " << pb.size() << " COPC points";
+        }
+        // What the COPC plan read: the header, the hierarchy and the chunks of the nodes it needed.
+        const auto& copc = b.at("plan").at("tiles").at(0).at("copc");
+        const auto read = copc.at("bytes_read").get<std::uint64_t>();
+        EXPECT_EQ(copc.at("file_bytes").get<std::uint64_t>(), fileBytes);
+        EXPECT_EQ(a.at("plan").at("points_read"), scanned);  // the LAZ plan decodes the whole tile
+        std::cout << (selection.empty() ? "16 buildings" : "1 building") << ": COPC plan read " << read << " of " << fileBytes << " bytes, "
+                  << copc.at("nodes_read") << " of " << copc.at("nodes") << " nodes, decoded " << b.at("plan").at("points_read") << " of "
+                  << a.at("plan").at("points_read") << " points\n";
+        if (!selection.empty()) {
+            EXPECT_LT(read, fileBytes / 3) << "one building of sixteen needs a small part of the tile";
+            EXPECT_LT(b.at("plan").at("points_read").get<double>(), a.at("plan").at("points_read").get<double>() / 3);
+        }
+    }
 }
 
 // A scan in another CRS than the model is refused naming both; --assume-crs overrides the check.

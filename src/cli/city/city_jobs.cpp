@@ -4,6 +4,7 @@
 #include "algo/lidar/enhance_pipeline.h"
 #include "io/city_model_io.h"
 #include "io/file_format.h"
+#include "io/laz/copc.h"
 #include "io/mesh_io.h"
 #include "io/offc_io.h"
 #include "io/point_cloud_io.h"
@@ -205,27 +206,19 @@ Manifest planCity(const PlanOptions& o) {
     }
     const FootprintIndex index(footprints, o.buffer);
 
-    // Stream the tiles one by one: memory holds one tile plus the points assigned so far.
+    // Stream the tiles one by one: memory holds one tile (a COPC tile: one node) plus the points
+    // assigned so far.
     std::vector<BuildingPoints> assigned(ids.size());
     nlohmann::json tiles = nlohmann::json::array();
     std::size_t total = 0, used = 0;
     std::vector<std::uint32_t> hits;
-    for (const std::string& s : m.scans) {
-        const auto tt = Clock::now();
-        const std::string ext = lowerExtension(s);
-        glm::dvec3 lo, hi;
-        if ((ext == "las" || ext == "laz") && lasBounds(s, lo, hi) && !index.overlapsBox(lo, hi)) {
-            tiles.push_back({{"file", s}, {"points", 0}, {"assigned", 0}, {"seconds", secondsSince(tt)},
-                             {"note", "its header's bounds meet no selected building (within " + metres(o.buffer) + " m): not decoded"}});
-            continue;
-        }
-        const PointCloud tile = readPointCloud(s);
-        std::size_t tileUsed = 0;
-        for (std::size_t i = 0; i < tile.size(); ++i) {
-            const glm::dvec3 w = tile.world(i);
+    const auto assign = [&](const PointCloud& cloud) {
+        std::size_t n = 0;
+        for (std::size_t i = 0; i < cloud.size(); ++i) {
+            const glm::dvec3 w = cloud.world(i);
             hits.clear();
             index.buildingsAt(w, hits);
-            if (!hits.empty()) ++tileUsed;
+            if (!hits.empty()) ++n;
             for (const std::uint32_t b : hits) {
                 BuildingPoints& bp = assigned[b];
                 if (!bp.originSet) {
@@ -235,9 +228,46 @@ Manifest planCity(const PlanOptions& o) {
                 bp.cloud.positions.emplace_back(glm::vec3(w - bp.cloud.origin));
             }
         }
-        total += tile.size();
+        return n;
+    };
+    for (const std::string& s : m.scans) {
+        const auto tt = Clock::now();
+        const std::string ext = lowerExtension(s);
+        glm::dvec3 lo, hi;
+        if ((ext == "las" || ext == "laz") && lasBounds(s, lo, hi) && !index.overlapsBox(lo, hi)) {
+            tiles.push_back({{"file", s}, {"points", 0}, {"assigned", 0}, {"seconds", secondsSince(tt)},
+                             {"note", "its header's bounds meet no selected building (within " + metres(o.buffer) + " m): not decoded"}});
+            continue;
+        }
+        std::size_t tilePoints = 0, tileUsed = 0;
+        nlohmann::json copcReport;
+        if (ext == "laz" && laz::CopcReader::isCopc(s)) {
+            // COPC: only the octree nodes whose cube meets a building's buffered box (and height
+            // range) are read and decoded, each once however many buildings it meets.
+            laz::CopcReader copc(s);
+            std::map<std::uint64_t, laz::CopcNode> nodes;  // by chunk offset
+            for (const BuildingFootprint& f : footprints) {
+                const double b = o.buffer;
+                const laz::CopcBox box{{f.boxMin.x - b, f.boxMin.y - b, f.zMin - b}, {f.boxMax.x + b, f.boxMax.y + b, f.zMax + b}};
+                for (const laz::CopcNode& n : copc.nodesIn(box, -1)) nodes.emplace(n.offset, n);
+            }
+            for (const auto& [offset, node] : nodes) {
+                const PointCloud part = copc.toCloud(copc.decodeNode(node));
+                tilePoints += part.size();
+                tileUsed += assign(part);
+            }
+            const laz::CopcReadStats st = copc.stats();  // before allNodes() reads the remaining hierarchy pages
+            copcReport = {{"nodes_read", st.nodesDecoded}, {"bytes_read", st.totalBytes()}, {"file_bytes", copc.fileSize()}};
+            copcReport["nodes"] = copc.allNodes().size();
+        } else {
+            const PointCloud tile = readPointCloud(s);
+            tilePoints = tile.size();
+            tileUsed = assign(tile);
+        }
+        total += tilePoints;
         used += tileUsed;
-        nlohmann::json tj = {{"file", s}, {"points", tile.size()}, {"assigned", tileUsed}, {"seconds", secondsSince(tt)}};
+        nlohmann::json tj = {{"file", s}, {"points", tilePoints}, {"assigned", tileUsed}, {"seconds", secondsSince(tt)}};
+        if (!copcReport.is_null()) tj["copc"] = copcReport;
         if (tileUsed == 0) tj["note"] = "no point within " + metres(o.buffer) + " m of any selected building: the tile does not overlap the model";
         tiles.push_back(std::move(tj));
     }

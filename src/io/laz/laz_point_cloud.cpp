@@ -3,6 +3,7 @@
 
 #include "io/laz/laz_point_cloud.h"
 
+#include "io/laz/copc_writer.h"
 #include "io/laz/laz_reader.h"
 #include "io/laz/laz_writer.h"
 #include "model/error.h"
@@ -26,14 +27,66 @@ std::vector<std::string> propertiesOf(int pdrf, const LazReader& r) {
     return props;
 }
 
+// Millimetres from an offset at the lower corner rounded to metres (keeps integers small).
+LasHeader millimetreHeader(const std::string& path, const PointCloud& cloud) {
+    glm::dvec3 lo(0.0), hi(0.0);
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+        const glm::dvec3 w = cloud.world(i);
+        lo = i ? glm::min(lo, w) : w;
+        hi = i ? glm::max(hi, w) : w;
+    }
+    LasHeader h;
+    for (int a = 0; a < 3; ++a) {
+        h.scale[a] = 0.001;
+        h.offset[a] = std::floor(lo[a]);
+        if ((hi[a] - h.offset[a]) / h.scale[a] > 2.1e9)
+            throw InvalidArgumentError(path + ": the cloud spans more than 2000 km, beyond LAS's 32-bit millimetre coordinates");
+    }
+    return h;
+}
+
+// The scalars that have LAS fields of their own (null when the cloud has none of that name).
+struct LasFields {
+    explicit LasFields(const PointCloud& c)
+        : gps(c.scalar("gps_time")), ret(c.scalar("return_number")), num(c.scalar("number_of_returns")), cls(c.scalar("classification")) {}
+    const ScalarField *gps, *ret, *num, *cls;
+};
+
+long scalarOr(const ScalarField* s, std::size_t i, long fallback, long lo, long hi) {
+    return s ? std::clamp(std::lround(s->values[i]), lo, hi) : fallback;
+}
+
 }  // namespace
+
+void writeCopcPointCloud(const std::string& path, const PointCloud& cloud, const CopcWriteOptions& options) {
+    const std::size_t n = cloud.size();
+    const LasFields fields(cloud);
+    const ScalarField *gps = fields.gps, *ret = fields.ret, *num = fields.num, *cls = fields.cls;
+    const bool rgb = cloud.hasColors();
+    LasHeader h = millimetreHeader(path, cloud);
+    h.versionMinor = 4;
+    h.pdrf = rgb ? 7 : 6;
+    h.recordLength = rgb ? 36 : 30;
+    std::vector<uint8_t> recs(n * h.recordLength, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+        uint8_t* r = recs.data() + i * h.recordLength;
+        const glm::dvec3 w = cloud.world(i);
+        for (int a = 0; a < 3; ++a) storeLE<int32_t>(r + 4 * a, int32_t(std::llround((w[a] - h.offset[a]) / h.scale[a])));
+        const float inten = cloud.hasIntensity() ? cloud.intensity[i] : 0.0f;
+        storeLE<uint16_t>(r + 12, uint16_t(std::clamp(std::lround(inten), 0L, 65535L)));
+        r[14] = uint8_t(scalarOr(ret, i, 1, 0, 15) | (scalarOr(num, i, 1, 0, 15) << 4));  // PDRF 6: 4-bit return number / count
+        r[16] = uint8_t(scalarOr(cls, i, 0, 0, 255));
+        storeLE<double>(r + 22, gps ? double(gps->values[i]) : 0.0);
+        if (rgb)
+            for (int c = 0; c < 3; ++c) storeLE<uint16_t>(r + 30 + 2 * c, uint16_t(cloud.colors[i][c] * 257));
+    }
+    writeCopc(path, h, recs.data(), n, options);
+}
 
 void writeLazPointCloud(const std::string& path, const PointCloud& cloud) {
     const std::size_t n = cloud.size();
-    const ScalarField* gps = cloud.scalar("gps_time");
-    const ScalarField* ret = cloud.scalar("return_number");
-    const ScalarField* num = cloud.scalar("number_of_returns");
-    const ScalarField* cls = cloud.scalar("classification");
+    const LasFields fields(cloud);
+    const ScalarField *gps = fields.gps, *ret = fields.ret, *num = fields.num, *cls = fields.cls;
     const bool rgb = cloud.hasColors();
     const int pdrf = gps ? (rgb ? 3 : 1) : (rgb ? 2 : 0);
     static constexpr uint16_t kBase[4] = {20, 28, 26, 34};
@@ -49,23 +102,10 @@ void writeLazPointCloud(const std::string& path, const PointCloud& cloud) {
         if (&s != gps && &s != ret && &s != num && &s != cls) extras.push_back({s.name, s.values.data()});
     const uint16_t recordLength = uint16_t(kBase[pdrf] + 4 * extras.size());
 
-    // Millimetres from an offset at the lower corner rounded to metres (keeps integers small).
-    glm::dvec3 lo(0.0), hi(0.0);
-    for (std::size_t i = 0; i < n; ++i) {
-        const glm::dvec3 w = cloud.world(i);
-        lo = i ? glm::min(lo, w) : w;
-        hi = i ? glm::max(hi, w) : w;
-    }
-    LasHeader h;
+    LasHeader h = millimetreHeader(path, cloud);
     h.versionMinor = 2;
     h.pdrf = pdrf;
     h.recordLength = recordLength;
-    for (int a = 0; a < 3; ++a) {
-        h.scale[a] = 0.001;
-        h.offset[a] = std::floor(lo[a]);
-        if ((hi[a] - h.offset[a]) / h.scale[a] > 2.1e9)
-            throw InvalidArgumentError(path + ": the cloud spans more than 2000 km, beyond LAS's 32-bit millimetre coordinates");
-    }
     std::vector<VlrData> vlrs;
     if (!extras.empty()) {
         VlrData eb{"LASF_Spec", 4, "Extra bytes", std::vector<uint8_t>(192 * extras.size(), 0)};
@@ -89,10 +129,8 @@ void writeLazPointCloud(const std::string& path, const PointCloud& cloud) {
             for (int a = 0; a < 3; ++a) storeLE<int32_t>(r + 4 * a, int32_t(std::llround((w[a] - h.offset[a]) / h.scale[a])));
             const float inten = cloud.hasIntensity() ? cloud.intensity[i] : 0.0f;
             storeLE<uint16_t>(r + 12, uint16_t(std::clamp(std::lround(inten), 0L, 65535L)));
-            const long rn = ret ? std::clamp(std::lround(ret->values[i]), 0L, 7L) : 1L;
-            const long nr = num ? std::clamp(std::lround(num->values[i]), 0L, 7L) : 1L;
-            r[14] = uint8_t(rn | (nr << 3));
-            r[15] = cls ? uint8_t(std::clamp(std::lround(cls->values[i]), 0L, 31L)) : 0;
+            r[14] = uint8_t(scalarOr(ret, i, 1, 0, 7) | (scalarOr(num, i, 1, 0, 7) << 3));
+            r[15] = uint8_t(scalarOr(cls, i, 0, 0, 31));
             std::size_t off = 20;
             if (gps) {
                 storeLE<double>(r + off, double(gps->values[i]));

@@ -3,6 +3,7 @@
 // summary of a LAZ file (for `info`: counts, bounds, properties) that holds one chunk at a time.
 // Reading a LAZ into a PointCloud goes through readPointCloud (las_io.cpp), like uncompressed LAS.
 
+#include "io/laz/copc_writer.h"
 #include "model/point_cloud.h"
 
 #include <cstdint>
@@ -17,6 +18,13 @@ namespace fenestra::laz {
 /// scalar as float extra bytes (described by an extra-bytes VLR, so readers get them back by name).
 /// Throws IoError, InvalidArgumentError (coordinates beyond ±2^31 mm of the offset).
 void writeLazPointCloud(const std::string& path, const PointCloud& cloud);
+
+/// Writes `cloud` as COPC (copc_writer.h: an octree of compressor-3 chunks that box queries read
+/// node by node): point format 6 (7 with colours), millimetre coordinates, intensity,
+/// return_number, number_of_returns, classification and gps_time from the scalars of those names.
+/// Normals and other scalars are not kept (COPC readers expect no extra bytes). Throws as
+/// writeLazPointCloud and writeCopc.
+void writeCopcPointCloud(const std::string& path, const PointCloud& cloud, const CopcWriteOptions& options = {});
 
 struct LazSummary {
     std::string format;             // e.g. "LAZ 1.2 format 3 (compressor 2, 50000-point chunks)"
