@@ -47,7 +47,7 @@ public:
 };
 
 /// Adaptive model of `symbols` events, 2..2048 (LASzip's ArithmeticModel). Symbols of models with
-/// more than 16 symbols are decoded through a lookup table of 2^k entries.
+/// more than 2 symbols are decoded through a lookup table of 2^k entries (about 4 per symbol).
 class SymbolModel {
 public:
     explicit SymbolModel(uint32_t symbols = 2);
@@ -62,7 +62,7 @@ public:
     uint32_t symbols() const { return m_symbols; }
 
     // State used by the coder. The three arrays live in one allocation (distribution, counts,
-    // lookup table) so a decode touches few cache lines; decoderTable is null for <= 16 symbols.
+    // lookup table) so a decode touches few cache lines; decoderTable is null for 2 symbols.
     uint32_t* distribution = nullptr;
     uint32_t* symbolCount = nullptr;
     uint32_t* decoderTable = nullptr;
@@ -110,7 +110,7 @@ public:
             m_value -= x;
             m_length -= x;
         }
-        if (m_length < kAcMinLength) renormalize();
+        normalize();
         if (--m.bitsUntilUpdate == 0) m.update();
         return sym;
     }
@@ -158,13 +158,29 @@ private:
         m_length >>= bits;
         const uint32_t sym = m_value / m_length;
         m_value -= m_length * sym;
-        if (m_length < kAcMinLength) renormalize();
+        normalize();
         return sym;
     }
     uint8_t nextByte() {
         if (m_cur < m_end) return *m_cur++;
         m_overran = true;
         return 0;
+    }
+    // After every decode: shift in as many bytes as the interval needs (0..3) without a branch on
+    // how many — whether a symbol renormalises is a coin flip the branch predictor loses half the
+    // time. Near the end of the span (and for a zero length, corrupt input) the byte-wise path.
+    void normalize() {
+        if (m_end - m_cur >= 4 && m_length != 0) [[likely]] {
+            const uint32_t n = uint32_t(__builtin_clz(m_length)) >> 3;  // bytes until length >= 2^24
+            uint32_t word;
+            std::memcpy(&word, m_cur, 4);
+            word = __builtin_bswap32(word);  // the next 4 bytes, first byte on top
+            m_value = uint32_t(((uint64_t(m_value) << 32) | word) >> (32 - 8 * n));
+            m_length <<= 8 * n;
+            m_cur += n;
+        } else if (m_length < kAcMinLength) {
+            renormalize();
+        }
     }
     void renormalize() {
         if (m_length == 0) {  // impossible for valid streams; corrupt ones must not loop forever
@@ -280,23 +296,24 @@ inline uint32_t ArithmeticDecoder::decodeSymbol(SymbolModel& m) {
     uint32_t sym, x, y = m_length;
     const uint32_t* dist = m.distribution;
     if (m.decoderTable) {
-        // Table lookup narrows the search to a few symbols, bisection finishes it.
+        // Table lookup narrows the search (usually to one symbol), bisection finishes it.
         m_length >>= kDmLengthShift;
-        uint32_t dv = m_value / m_length;
+        const uint32_t dv = m_value / m_length;
         uint32_t t = dv >> m.tableShift;
-        if (t > m.tableSize) t = m.tableSize;  // only corrupt input gets here (value >= length)
+        t = t > m.tableSize ? m.tableSize : t;  // only corrupt input gets here (value >= length)
         sym = m.decoderTable[t];
         uint32_t n = m.decoderTable[t + 1] + 1;
-        // Written with selects rather than branches: the comparison is data-dependent and a
-        // mispredicted branch costs more than the few instructions of both sides.
         while (n > sym + 1) {
             const uint32_t k = (sym + n) >> 1;
-            const bool above = dist[k] > dv;
-            n = above ? k : n;
-            sym = above ? sym : k;
+            // Selects through a mask: the comparison is data-dependent, a mispredicted branch
+            // costs more than both sides.
+            const uint32_t below = 0u - uint32_t(dist[k] <= dv);  // all ones: the symbol is >= k
+            sym = (k & below) | (sym & ~below);
+            n = (n & below) | (k & ~below);
         }
         x = dist[sym] * m_length;
-        if (sym != m.lastSymbol) y = dist[sym + 1] * m_length;
+        const uint32_t yNext = dist[sym + 1] * m_length;  // past the last symbol: symbolCount[0], unused
+        y = sym != m.lastSymbol ? yNext : y;
     } else {
         // Small alphabets: bisection over the cumulative distribution with multiplications only.
         x = sym = 0;
@@ -314,7 +331,7 @@ inline uint32_t ArithmeticDecoder::decodeSymbol(SymbolModel& m) {
     }
     m_value -= x;
     m_length = y - x;
-    if (m_length < kAcMinLength) renormalize();
+    normalize();
     ++m.symbolCount[sym];
     if (--m.symbolsUntilUpdate == 0) m.update();
     return sym;

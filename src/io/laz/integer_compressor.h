@@ -97,12 +97,11 @@ inline void IntegerCompressor::compress(ArithmeticEncoder& enc, int32_t pred, in
 }
 
 inline int32_t IntegerCompressor::decompress(ArithmeticDecoder& dec, int32_t pred, uint32_t context) {
-    int32_t real = int32_t(uint32_t(pred) + uint32_t(readCorrector(dec, m_kModels[context])));
-    if (real < 0)
-        real = int32_t(uint32_t(real) + m_corrRange);
-    else if (uint32_t(real) >= m_corrRange)
-        real = int32_t(uint32_t(real) - m_corrRange);
-    return real;
+    // Folded back into [0, corrRange) (a no-op for 32-bit values, whose corrRange is 0). Selects,
+    // not branches: the sign of a sum is data.
+    const uint32_t real = uint32_t(pred) + uint32_t(readCorrector(dec, m_kModels[context]));
+    const uint32_t up = real + m_corrRange, down = real - m_corrRange;
+    return int32_t(int32_t(real) < 0 ? up : (real >= m_corrRange ? down : real));
 }
 
 inline void IntegerCompressor::writeCorrector(ArithmeticEncoder& enc, int32_t c, SymbolModel& kModel) {
@@ -149,11 +148,9 @@ inline int32_t IntegerCompressor::readCorrector(ArithmeticDecoder& dec, SymbolMo
         v = dec.decodeSymbol(m_correctors[k - 1]);
         v = (v << k1) | dec.readBits(k1);
     }
-    // Back from the k-bit position to the signed band.
-    if (v >= (1u << (k - 1)))
-        return int32_t(v + 1);
-    const uint32_t mask = k < 32 ? (1u << k) - 1 : 0u;
-    return int32_t(v - mask);
+    // Back from the k-bit position to the signed band (k < 32 here).
+    const uint32_t positive = v + 1, negative = v - ((1u << k) - 1);
+    return int32_t(v >= (1u << (k - 1)) ? positive : negative);
 }
 
 }  // namespace fenestra::laz
