@@ -103,7 +103,7 @@ void SymbolModel::reset() {
     symbolsUntilUpdate = updateCycle = (m_symbols + 6) >> 1;
 }
 
-void SymbolModel::update() {
+void SymbolModel::update(bool buildTable) {
     if ((totalCount += updateCycle) > kDmMaxCount) {
         totalCount = 0;
         for (uint32_t n = 0; n < m_symbols; ++n) totalCount += (symbolCount[n] = (symbolCount[n] + 1) >> 1);
@@ -111,7 +111,7 @@ void SymbolModel::update() {
     // Cumulative distribution scaled to 2^15, and (decoders) the table of first symbols per slot.
     uint32_t sum = 0, s = 0;
     const uint32_t scale = 0x80000000u / totalCount;
-    if (tableSize == 0) {
+    if (tableSize == 0 || !buildTable) {
         for (uint32_t k = 0; k < m_symbols; ++k) {
             distribution[k] = (scale * sum) >> (31 - kDmLengthShift);
             sum += symbolCount[k];
@@ -148,9 +148,11 @@ void ArithmeticEncoder::done() {
     }
     if (initBase > m_base) propagateCarry();
     renormalize();
-    m_out.push_back(0);
-    m_out.push_back(0);
-    if (anotherByte) m_out.push_back(0);
+    const std::size_t zeros = anotherByte ? 3 : 2;
+    if (m_out.size() < m_size + zeros) m_out.resize(m_size + zeros);
+    std::memset(m_out.data() + m_size, 0, zeros);
+    m_out.resize(m_size + zeros);
+    m_size += zeros;
 }
 
 }  // namespace fenestra::laz

@@ -68,7 +68,9 @@ public:
     uint32_t* decoderTable = nullptr;
     uint32_t totalCount = 0, updateCycle = 0, symbolsUntilUpdate = 0, lastSymbol = 0;
     uint32_t tableSize = 0, tableShift = 0;
-    void update();
+    /// Re-estimates the distribution; `decoderTable` false skips rebuilding the decoder's lookup
+    /// table (the encoder never reads it; reset() always rebuilds it).
+    void update(bool decoderTable = true);
 
 private:
     void allocate();
@@ -206,7 +208,7 @@ public:
     ArithmeticEncoder() { restart(); }
     /// Empties the output and resets the interval (start of a new chunk/layer).
     void restart() {
-        m_out.clear();
+        m_size = 0;
         m_base = 0;
         m_length = kAcMaxLength;
     }
@@ -222,7 +224,7 @@ public:
             m_length -= x;
             if (initBase > m_base) propagateCarry();
         }
-        if (m_length < kAcMinLength) renormalize();
+        normalize();
         if (--m.bitsUntilUpdate == 0) m.update();
     }
 
@@ -238,7 +240,7 @@ public:
         m_length >>= bits;
         m_base += value * m_length;
         if (initBase > m_base) propagateCarry();
-        if (m_length < kAcMinLength) renormalize();
+        normalize();
     }
     void writeBit(uint32_t bit) { writeBits(1, bit); }
     void writeShort(uint32_t value) { writeBits(16, value); }
@@ -261,7 +263,8 @@ public:
         writeInt64(u);
     }
 
-    /// Flushes the interval: after this, bytes() is the complete coded stream.
+    /// Flushes the interval: after this, bytes() is the complete coded stream (before it, bytes()
+    /// is a scratch buffer).
     void done();
     const std::vector<uint8_t>& bytes() const { return m_out; }
     std::vector<uint8_t>& bytes() { return m_out; }
@@ -270,7 +273,7 @@ private:
     void propagateCarry() {
         // A carry out of base adds one to the bytes already written: 0xFF bytes become 0 and
         // carry on to the previous byte.
-        for (size_t i = m_out.size(); i-- > 0;) {
+        for (size_t i = m_size; i-- > 0;) {
             if (m_out[i] == 0xFF) {
                 m_out[i] = 0;
             } else {
@@ -279,14 +282,23 @@ private:
             }
         }
     }
-    void renormalize() {
-        do {
-            m_out.push_back(uint8_t(m_base >> 24));
-            m_base <<= 8;
-        } while ((m_length <<= 8) < kAcMinLength);
+    // After every code step: emit as many top bytes of base as the interval needs (0..3) without
+    // a branch on whether it needs any (a coin flip per symbol). The 4-byte store may write past
+    // the bytes kept; the buffer always has room for it.
+    void normalize() {
+        if (m_out.size() - m_size < 4) [[unlikely]]
+            m_out.resize(m_out.size() < 1024 ? 4096 : 2 * m_out.size());
+        const uint32_t n = uint32_t(__builtin_clz(m_length | 1u)) >> 3;  // bytes until length >= 2^24
+        const uint32_t top = __builtin_bswap32(m_base);
+        std::memcpy(m_out.data() + m_size, &top, 4);
+        m_size += n;
+        m_base = uint32_t(uint64_t(m_base) << (8 * n));
+        m_length <<= 8 * n;
     }
+    void renormalize() { normalize(); }  // only called when length < 2^24: emits 1..3 bytes
 
-    std::vector<uint8_t> m_out;
+    std::vector<uint8_t> m_out;  // m_size bytes coded, the rest scratch (trimmed by done())
+    std::size_t m_size = 0;
     uint32_t m_base = 0, m_length = kAcMaxLength;
 };
 
@@ -351,9 +363,9 @@ inline void ArithmeticEncoder::encodeSymbol(SymbolModel& m, uint32_t sym) {
         m_length = m.distribution[sym + 1] * m_length - x;
     }
     if (initBase > m_base) propagateCarry();
-    if (m_length < kAcMinLength) renormalize();
+    normalize();
     ++m.symbolCount[sym];
-    if (--m.symbolsUntilUpdate == 0) m.update();
+    if (--m.symbolsUntilUpdate == 0) m.update(false);
 }
 
 }  // namespace fenestra::laz
