@@ -1,5 +1,6 @@
 #include "app/city_view.h"
 
+#include "algo/scan_tools.h"
 #include "app/city_tile.h"
 #include "app/studio.h"
 #include "model/error.h"
@@ -73,6 +74,18 @@ std::optional<std::string> CityView::pickAtWindow(double x, double y) {
     const render::PickResult r = m_picking->pickAt(cam, x - m_rect.x, y - m_rect.y, render::pickRadiusPixels(2.0, scale));
     if (!r.hit || r.owner == 0 || r.owner > tile.objects().size()) return std::nullopt;
     return tile.objects()[r.owner - 1].id;
+}
+
+std::optional<glm::dvec2> CityView::windowPixel(const glm::dvec3& world) const {
+    if (m_rect.width <= 0 || m_rect.height <= 0) return std::nullopt;
+    ScreenProjection p;
+    p.origin = m_origin;
+    p.viewProjection = m_camera.projection(double(m_rect.width) / m_rect.height) * m_camera.view(m_origin);
+    p.width = m_rect.width;
+    p.height = m_rect.height;
+    glm::dvec2 px;
+    if (!p.project(world, px)) return std::nullopt;
+    return px + glm::dvec2(m_rect.x, m_rect.y);
 }
 
 void CityView::frame(bool top) {
@@ -183,25 +196,13 @@ void CityView::panel() {
     }
 }
 
-namespace {
-
-class CityPanel : public Panel {
-public:
-    explicit CityPanel(Studio& s) : m_studio(s) {}
-    std::string title() const override { return "City"; }
-    void draw() override {
-        if (auto* v = dynamic_cast<CityView*>(m_studio.view("City"))) v->panel();
-    }
-
-private:
-    Studio& m_studio;
-};
-
-}  // namespace
-
 void registerCityView(StudioExtensions& ext) {
     ext.views.push_back([](Studio& s) { return std::make_unique<CityView>(s); });
-    ext.panels.push_back([](Studio& s) { return std::make_unique<CityPanel>(s); });
+    ext.panels.push_back([](Studio& s) {
+        return std::make_unique<FunctionPanel>("City", [&s] {
+            if (auto* v = dynamic_cast<CityView*>(s.view("City"))) v->panel();
+        });
+    });
     // First among the openers: the scan viewer's would read a tile as one merged mesh.
     ext.openers.insert(ext.openers.begin(), StudioExtensions::FileOpener({[](const std::string& e) { return e == ".gml" || e == ".xml" || e == ".json" || e == ".jsonl"; },
                            [](Studio& s, const std::string& path) {

@@ -41,8 +41,9 @@ public:
     std::optional<std::string> pickAtWindow(double x, double y);
     /// The rectangle the view was last rendered into (window pixels).
     const render::ViewRect& viewRect() const { return m_rect; }
-    /// The origin drawing and picking are relative to (the first object's mesh origin).
-    glm::dvec3 renderOrigin() const { return m_origin; }
+    /// Where world point `world` (metres) appears: window pixels of the last rendered view, or
+    /// nothing when it is behind the camera or outside the depth range.
+    std::optional<glm::dvec2> windowPixel(const glm::dvec3& world) const;
     /// Frames the whole tile in the last rendered rectangle: from the current direction, or
     /// straight down (`top`, the Top button).
     void frame(bool top);

@@ -55,6 +55,20 @@ public:
     virtual void draw() = 0;
 };
 
+/// A panel whose content is drawn by a function, e.g. a view's own panel() (the City tab).
+class FunctionPanel : public Panel {
+public:
+    FunctionPanel(std::string title, std::function<void()> content) : m_title(std::move(title)), m_content(std::move(content)) {}
+    std::string title() const override { return m_title; }
+    void draw() override {
+        if (m_content) m_content();
+    }
+
+private:
+    std::string m_title;
+    std::function<void()> m_content;
+};
+
 using ViewFactory = std::function<std::unique_ptr<View>(Studio&)>;
 using PanelFactory = std::function<std::unique_ptr<Panel>(Studio&)>;
 

@@ -6,7 +6,6 @@
 // with xdotool.
 #include "app/city_view.h"
 #include "app/studio.h"
-#include "algo/scan_tools.h"
 #include "io/city_model_io.h"
 #include "io/mesh_io.h"
 #include "io/scan_layer_io.h"
@@ -75,16 +74,10 @@ StudioOptions quietOptions() {
     return o;
 }
 
-glm::dvec2 windowPixel(CityView& v, const glm::dvec3& world) {
-    const render::ViewRect& r = v.viewRect();
-    ScreenProjection p;
-    p.origin = v.renderOrigin();
-    p.viewProjection = v.camera().projection(double(r.width) / r.height) * v.camera().view(p.origin);
-    p.width = r.width;
-    p.height = r.height;
-    glm::dvec2 px;
-    EXPECT_TRUE(p.project(world, px));
-    return px + glm::dvec2(r.x, r.y);
+glm::dvec2 windowPixel(const CityView& v, const glm::dvec3& world) {
+    const auto px = v.windowPixel(world);
+    EXPECT_TRUE(px.has_value());
+    return px.value_or(glm::dvec2(-1.0));
 }
 
 // A click (press, then release at the same place) fed to the view as the studio feeds it.
