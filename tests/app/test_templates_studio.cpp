@@ -8,6 +8,7 @@
 
 #include "algo/sculpt/sculpt.h"
 #include "app/sculpt_view.h"
+#include "common/obj_reader.h"
 #include "common/temp_dir.h"
 #include "model/atomic_file.h"
 #include "model/project_file.h"
@@ -24,7 +25,6 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
-#include <sstream>
 #include <thread>
 #include <vector>
 
@@ -60,42 +60,25 @@ struct ObjMesh {
     int openEdges = 0;  // edges used by other than two faces
 };
 ObjMesh readObjClosure(const std::string& path) {
-    std::ifstream in(path);
-    std::vector<std::array<long long, 3>> v;
+    const auto obj = test::readObj<std::array<double, 3>>(path);
+    auto key = [&](std::uint32_t i) {
+        const auto& p = obj.vertices.at(i);
+        return std::array<long long, 3>{std::llround(p[0] * 1e5), std::llround(p[1] * 1e5), std::llround(p[2] * 1e5)};
+    };
     std::map<std::pair<std::array<long long, 3>, std::array<long long, 3>>, int> edges;
-    ObjMesh m;
-    for (std::string line; std::getline(in, line);) {
-        std::istringstream ls(line);
-        std::string tag;
-        ls >> tag;
-        if (tag == "v") {
-            double x = 0, y = 0, z = 0;
-            ls >> x >> y >> z;
-            v.push_back({std::llround(x * 1e5), std::llround(y * 1e5), std::llround(z * 1e5)});
-        } else if (tag == "f") {
-            std::vector<std::array<long long, 3>> poly;
-            for (std::string w; ls >> w;) {
-                const long i = std::stol(w.substr(0, w.find('/')));
-                poly.push_back(v.at(static_cast<std::size_t>(i > 0 ? i - 1 : static_cast<long>(v.size()) + i)));
-            }
-            ++m.faces;
-            for (std::size_t k = 0; k < poly.size(); ++k) {
-                auto a = poly[k], b = poly[(k + 1) % poly.size()];
-                if (b < a) std::swap(a, b);
-                ++edges[{a, b}];
-            }
+    for (const auto& f : obj.faces)
+        for (std::size_t k = 0; k < f.size(); ++k) {
+            auto a = key(f[k]), b = key(f[(k + 1) % f.size()]);
+            if (b < a) std::swap(a, b);
+            ++edges[{a, b}];
         }
-    }
+    ObjMesh m;
+    m.faces = static_cast<int>(obj.faces.size());
     for (const auto& [e, n] : edges) m.openEdges += n != 2;
     return m;
 }
 
-int coarseFaces() {
-    std::ifstream in(kMesh);
-    int n = 0;
-    for (std::string line; std::getline(in, line);) n += line.rfind("f ", 0) == 0;
-    return n;
-}
+int coarseFaces() { return static_cast<int>(test::readObj<std::array<double, 3>>(kMesh).faces.size()); }
 
 // Renders frames until the background job has ended (and was applied by the studio's frame), at
 // most `seconds`. Returns how many frames were drawn while it was still running.
