@@ -150,15 +150,14 @@ int main(int argc, char** argv) {
     }
     const std::string copcPlanArgs = " city plan " + street + "/street.city.json --scans " + copcDir + " --templates " + templates + " --out ";
     const std::string middle = " --buildings " + summary.at("buildings").at(summary.at("buildings").size() / 2).at("id").get<std::string>();
+    std::uint64_t size = 0;  // every COPC tile, also those whose header bounds meet no selected building
+    for (const auto& e : fs::directory_iterator(copcDir)) size += fs::file_size(e.path());
     const auto copcRead = [](const std::string& jobDir) {
-        std::uint64_t read = 0, size = 0;
+        std::uint64_t read = 0;
         const nlohmann::json manifest = readJson(jobDir + "/manifest.json");
         for (const auto& t : manifest.at("plan").at("tiles"))
-            if (t.contains("copc")) {
-                read += t.at("copc").at("bytes_read").get<std::uint64_t>();
-                size += t.at("copc").at("file_bytes").get<std::uint64_t>();
-            }
-        return std::pair<std::uint64_t, std::uint64_t>(read, size);
+            if (t.contains("copc")) read += t.at("copc").at("bytes_read").get<std::uint64_t>();
+        return read;
     };
     std::printf("%-44s %10.2f   (not counted)\n", "convert the tiles to COPC", convert);
     for (const std::string& sel : {std::string(), middle}) {
@@ -167,7 +166,7 @@ int main(int argc, char** argv) {
         fs::remove_all(cj);
         const double tl = timed(kCli + planArgs + lj + sel + " > /dev/null");
         const double tc = timed(kCli + copcPlanArgs + cj + sel + " > /dev/null");
-        const auto [read, size] = copcRead(cj);
+        const std::uint64_t read = copcRead(cj);
         const std::string what = sel.empty() ? "all buildings" : "one building";
         std::printf("%-44s %10.2f   COPC read %.1f of %.1f MB (%.0f %%); baseline: LAZ plan %.2f s\n", ("city plan from COPC, " + what).c_str(), tc,
                     read / 1e6, size / 1e6, 100.0 * read / std::max<std::uint64_t>(size, 1), tl);
