@@ -54,6 +54,10 @@ void CityView::sync() {
         m_layers.add(std::move(l));
         m_picking->addMesh(i + 1, o.mesh);
     }
+    // Edges help on a few buildings; on a triangulated tile (3D BAG) they turn it black.
+    std::size_t faces = 0;
+    for (const CityTileObject& o : tile.objects()) faces += o.mesh->faces.size();
+    m_settings.wireframe = faces < 5000;
     // A tile of a hundred LoD2 buildings builds in milliseconds: on the UI thread, so a click
     // right after opening already picks.
     m_picking->build();
