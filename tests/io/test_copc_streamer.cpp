@@ -12,6 +12,8 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <set>
 
@@ -232,6 +234,43 @@ TEST_F(CopcStreaming, BadFilesAreRefusedNamingTheFile) {
     } catch (const FileError& e) {
         EXPECT_NE(std::string(e.what()).find("not.copc.laz"), std::string::npos) << e.what();
     }
+    // Cut before the hierarchy (the last EVLR): refused at opening, naming the file.
+    const std::string cut = dir.file("cut.copc.laz");
+    std::filesystem::copy_file(s_path, cut);
+    std::filesystem::resize_file(cut, std::filesystem::file_size(s_path) / 2);
+    try {
+        CopcStreamer s(cut, 1000);
+        FAIL() << "opened a cut file";
+    } catch (const FileError& e) {
+        EXPECT_NE(std::string(e.what()).find("cut.copc.laz"), std::string::npos) << e.what();
+    }
+    // Junk over a deep node's chunk: the stream stops with an error naming the
+    // file and the node, the nodes resident so far stay, nothing crashes.
+    const std::string bad = dir.file("bad.copc.laz");
+    std::filesystem::copy_file(s_path, bad);
+    CopcReader r(s_path);
+    const std::vector<StreamNode> nodes = streamNodes(r);
+    const CopcNode& victim = nodes.back().node;  // a deep node
+    {
+        std::fstream f(bad, std::ios::in | std::ios::out | std::ios::binary);
+        f.seekp(std::streamoff(victim.offset));
+        const std::vector<char> junk(victim.byteSize, char(0xA5));
+        f.write(junk.data(), std::streamsize(junk.size()));
+    }
+    CopcStreamer s(bad, ~0ull);
+    s.loadAll();
+    for (int guard = 0; guard < 10000 && !s.complete(); ++guard) {
+        s.waitForReady(5.0);
+        s.poll();
+    }
+    s.poll();
+    ASSERT_FALSE(s.error().empty());
+    EXPECT_NE(s.error().find("bad.copc.laz"), std::string::npos) << s.error();
+    EXPECT_NE(s.error().find("node " + victim.key.text()), std::string::npos) << s.error();
+    EXPECT_TRUE(s.complete());  // stopped, not hanging
+    EXPECT_LT(s.progress().residentPoints, s.filePoints());
+    EXPECT_GT(s.progress().residentPoints, 0u);
+    std::printf("[copc] junk in node %s: %s\n", victim.key.text().c_str(), s.error().empty() ? "decoded without error" : s.error().c_str());
 }
 
 }  // namespace
