@@ -1,6 +1,7 @@
 #include "app/city_view.h"
 
 #include "algo/scan_tools.h"
+#include "app/camera_input.h"
 #include "app/city_tile.h"
 #include "app/studio.h"
 #include "model/error.h"
@@ -119,14 +120,7 @@ void CityView::input(const ViewInput& in, const render::ViewRect& rect) {
         a.positional = {pickAtWindow(in.mouseX, in.mouseY).value_or("none")};
         m_studio.runAction("city-select", a);
     }
-    if ((in.down[1] || in.down[2]) && (in.dx != 0 || in.dy != 0)) {
-        m_camera.pan(in.dx, in.dy, rect.height);
-        moved = true;
-    }
-    if (in.wheel != 0 && in.hovered) {
-        m_camera.zoom(std::pow(0.85, in.wheel));
-        moved = true;
-    }
+    if (panAndZoom(m_camera, in, rect.height)) moved = true;
     if (!ImGui::GetIO().WantCaptureKeyboard && in.hovered && ImGui::IsKeyPressed(GLFW_KEY_F)) frame(false);
     if (moved) m_studio.requestRedraw();
 }

@@ -1,6 +1,7 @@
 #include "app/scan_view.h"
 
 #include "algo/scan_tools.h"
+#include "app/camera_input.h"
 #include "app/scan_actions.h"
 #include "app/studio.h"
 #include "model/commands/point_commands.h"
@@ -298,14 +299,7 @@ void ScanView::input(const ViewInput& in, const render::ViewRect& rect) {
         m_dragging = false;
         m_drag.clear();
     }
-    if ((in.down[1] || in.down[2]) && (in.dx != 0 || in.dy != 0)) {
-        m_camera.pan(in.dx, in.dy, rect.height);
-        moved = true;
-    }
-    if (in.wheel != 0 && in.hovered) {
-        m_camera.zoom(std::pow(0.85, in.wheel));
-        moved = true;
-    }
+    if (panAndZoom(m_camera, in, rect.height)) moved = true;
     const ImGuiIO& io = ImGui::GetIO();
     if (!io.WantCaptureKeyboard && in.hovered) {
         const double step = m_camera.distance * 0.02 * (in.shift ? 5.0 : 1.0);

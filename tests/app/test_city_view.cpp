@@ -13,6 +13,7 @@
 #include "model/project_file.h"
 
 #include "common/city_test_model.h"
+#include "common/studio_window.h"
 
 #include <GLFW/glfw3.h>
 #include <gtest/gtest.h>
@@ -257,16 +258,12 @@ TEST(CityView, RealWindowXdotoolPickAndCtrlL) {
     const fs::path proj = cityDir() / "xdotool_city.fenestra";
     fs::remove(proj);
     const fs::path logPath = cityDir() / "xdotool_city.log";
-    const std::string launch = "cd '" + cityDir().string() + "' && '" FENESTRA_STUDIO "' '" + tilePath + "' --size 1000x700 --no-recovery --state-dir '" +
-                               (cityDir() / "xstate").string() + "' --save-path '" + proj.string() + "' --verbose > '" + logPath.string() +
-                               "' 2>&1 & echo $!";
-    FILE* p = popen(launch.c_str(), "r");
-    char pid[32] = {0};
-    ASSERT_TRUE(p && fgets(pid, sizeof pid, p));
-    pclose(p);
+    const std::string pid = fenestra::test::launchStudioWindow(FENESTRA_STUDIO, cityDir(),
+                                                               "'" + tilePath + "' --size 1000x700 --no-recovery --state-dir '" + (cityDir() / "xstate").string() +
+                                                                   "' --save-path '" + proj.string() + "' --verbose",
+                                                               logPath);
+    ASSERT_FALSE(pid.empty()) << "the studio window did not come up";
     auto sh = [](const std::string& c) { return std::system(c.c_str()); };
-    ASSERT_EQ(sh("xdotool search --sync --onlyvisible --name Fenestra > /dev/null"), 0);
-    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
     const std::string wid = "$(xdotool search --onlyvisible --name Fenestra | head -1)";
     auto waitForLog = [&](const std::string& needle) {
         for (int i = 0; i < 150; ++i) {

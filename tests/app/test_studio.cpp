@@ -6,6 +6,7 @@
 #include "algo/photo/facade_generator.h"
 #include "common/feature_coverage.h"
 #include "common/small_facade.h"
+#include "common/studio_window.h"
 #include "model/atomic_file.h"
 #include "model/project_file.h"
 
@@ -224,15 +225,12 @@ TEST(RealWindow, XdotoolSplitUndoSave) {
     const fs::path proj = workDir() / "xdotool.fenestra";
     fs::remove(proj);
     const int W = 1000, H = 700;
-    const std::string launch = "cd '" + workDir().string() + "' && '" FENESTRA_STUDIO "' facade.png --size 1000x700 --no-recovery --state-dir '" +
-                               (workDir() / "xstate").string() + "' --save-path '" + proj.string() + "' --verbose > xdotool.log 2>&1 & echo $!";
-    FILE* p = popen(launch.c_str(), "r");
-    char pid[32] = {0};
-    ASSERT_TRUE(p && fgets(pid, sizeof pid, p));
-    pclose(p);
+    const std::string pid = fenestra::test::launchStudioWindow(FENESTRA_STUDIO, workDir(),
+                                                               "facade.png --size 1000x700 --no-recovery --state-dir '" + (workDir() / "xstate").string() +
+                                                                   "' --save-path '" + proj.string() + "' --verbose",
+                                                               workDir() / "xdotool.log");
+    ASSERT_FALSE(pid.empty()) << "the studio window did not come up";
     auto sh = [](const std::string& c) { return std::system(c.c_str()); };
-    ASSERT_EQ(sh("xdotool search --sync --onlyvisible --name Fenestra > /dev/null"), 0);
-    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
     // Where the photo is: the façade view fits it into the primary rectangle (Camera2D::fit).
     const StudioLayout l = StudioLayout::compute(W, H, false);
     const double zoom = 0.95 * std::min(l.primary.width / 480.0, l.primary.height / 360.0);
