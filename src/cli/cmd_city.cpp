@@ -86,10 +86,13 @@ RunFunction setup(CLI::App& sub) {
             std::cout << a->jobDir << ": " << m.jobs.size() << " job(s) for " << r.value("buildings_selected", 0) << " building(s), "
                       << m.skipped.size() << " without points enough to enhance; " << r.value("points_assigned", 0) << " of "
                       << r.value("points_read", 0) << " points assigned (" << r.value("seconds", 0.0) << " s)\n";
-            for (const auto& t : r.at("tiles"))
+            for (const auto& t : r.at("tiles")) {
                 if (t.contains("note")) std::cout << "  " << t.at("file").get<std::string>() << ": " << t.at("note").get<std::string>() << "\n";
+                if (t.contains("error")) std::cerr << "fenestra-cli: city plan: a scan tile could not be read, its points are missing: " << t.at("error").get<std::string>() << "\n";
+            }
             for (const auto& s : m.skipped) std::cout << "  building " << s.at("id").get<std::string>() << ": " << s.at("reason").get<std::string>() << "\n";
-            return 0;
+            // The job directory is complete either way; 1 says some input was missing from it.
+            return r.value("tiles_unreadable", 0) > 0 ? 1 : 0;
         }
         if (run->parsed()) {
             const city::StatusCounts c = city::runLocal(a->jobDir, {a->parallel, !a->noProgress, true, a->jobTimeout});

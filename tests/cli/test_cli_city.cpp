@@ -254,13 +254,35 @@ TEST_F(CityStreet, BadInputGivesClearMessages) {
                t.file("j2") + " --buildings nosuch");
     EXPECT_EQ(r.exitCode, 2) << r.output;
     EXPECT_NE(r.output.find("nosuch"), std::string::npos) << r.output;
-    // A corrupt tile is named.
+    // A corrupt tile among good ones is named in the output and the plan report; the buildings the
+    // good tiles cover still get their jobs, and exit code 1 says an input was missing.
     fs::create_directories(t.file("badscans"));
+    for (const auto& e : fs::directory_iterator(street() + "/scans")) fs::copy_file(e.path(), t.file("badscans") + "/" + e.path().filename().string());
     std::ofstream(t.file("badscans/tile.ply")) << "ply\nformat binary_little_endian 1.0\nelement vertex 1000\nproperty float x\nend_header\nxx";
     r = runCli("city plan " + street() + "/street.city.json --scans " + t.file("badscans") + " --templates " + templatesOf(street()) + " --out " +
-               t.file("j3"));
-    EXPECT_EQ(r.exitCode, 4) << r.output;
+               t.file("j3") + " --buildings street-0000");
+    EXPECT_EQ(r.exitCode, 1) << r.output;
     EXPECT_NE(r.output.find("tile.ply"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("could not be read"), std::string::npos) << r.output;
+    m = readJson(t.file("j3") + "/manifest.json");
+    EXPECT_EQ(m["jobs"].size(), 1u) << m.dump();
+    EXPECT_EQ(m["plan"]["tiles_unreadable"], 1) << m.dump();
+    int reported = 0;
+    for (const auto& tile : m["plan"]["tiles"])
+        if (tile.contains("error")) {
+            ++reported;
+            EXPECT_NE(tile["error"].get<std::string>().find("tile.ply"), std::string::npos) << tile.dump();
+        }
+    EXPECT_EQ(reported, 1) << m.dump();
+    // Only the corrupt tile: the building has no points, and its reason says why there may be none.
+    fs::create_directories(t.file("onlybad"));
+    fs::copy_file(t.file("badscans/tile.ply"), t.file("onlybad/tile.ply"));
+    r = runCli("city plan " + street() + "/street.city.json --scans " + t.file("onlybad") + " --templates " + templatesOf(street()) + " --out " +
+               t.file("j4") + " --buildings street-0000");
+    EXPECT_EQ(r.exitCode, 1) << r.output;
+    m = readJson(t.file("j4") + "/manifest.json");
+    ASSERT_EQ(m["skipped"].size(), 1u) << m.dump();
+    EXPECT_NE(m["skipped"][0]["reason"].get<std::string>().find("could not be read"), std::string::npos) << m.dump();
 }
 
 TEST_F(CityStreet, ABuildingWithoutPointsAndATileOffTheModelAreReported) {

@@ -211,6 +211,7 @@ Manifest planCity(const PlanOptions& o) {
     std::vector<BuildingPoints> assigned(ids.size());
     nlohmann::json tiles = nlohmann::json::array();
     std::size_t total = 0, used = 0;
+    std::vector<std::string> unreadable;  // tiles whose reading failed (named in the report)
     std::vector<std::uint32_t> hits;
     const auto assign = [&](const PointCloud& cloud) {
         std::size_t n = 0;
@@ -241,28 +242,38 @@ Manifest planCity(const PlanOptions& o) {
         }
         std::size_t tilePoints = 0, tileUsed = 0;
         nlohmann::json copcReport;
-        if (ext == "laz" && laz::CopcReader::isCopc(s)) {
-            // COPC: only the octree nodes whose cube meets a building's buffered box (and height
-            // range) are read and decoded, each once however many buildings it meets.
-            laz::CopcReader copc(s);
-            std::map<std::uint64_t, laz::CopcNode> nodes;  // by chunk offset
-            for (const BuildingFootprint& f : footprints) {
-                const double b = o.buffer;
-                const laz::CopcBox box{{f.boxMin.x - b, f.boxMin.y - b, f.zMin - b}, {f.boxMax.x + b, f.boxMax.y + b, f.zMax + b}};
-                for (const laz::CopcNode& n : copc.nodesIn(box, -1)) nodes.emplace(n.offset, n);
+        // A tile that cannot be read is reported, not fatal: one corrupt file of a survey must not
+        // cost the plan of every other building. What it gave before the error stays assigned.
+        try {
+            if (ext == "laz" && laz::CopcReader::isCopc(s)) {
+                // COPC: only the octree nodes whose cube meets a building's buffered box (and height
+                // range) are read and decoded, each once however many buildings it meets.
+                laz::CopcReader copc(s);
+                std::map<std::uint64_t, laz::CopcNode> nodes;  // by chunk offset
+                for (const BuildingFootprint& f : footprints) {
+                    const double b = o.buffer;
+                    const laz::CopcBox box{{f.boxMin.x - b, f.boxMin.y - b, f.zMin - b}, {f.boxMax.x + b, f.boxMax.y + b, f.zMax + b}};
+                    for (const laz::CopcNode& n : copc.nodesIn(box, -1)) nodes.emplace(n.offset, n);
+                }
+                for (const auto& [offset, node] : nodes) {
+                    const PointCloud part = copc.toCloud(copc.decodeNode(node));
+                    tilePoints += part.size();
+                    tileUsed += assign(part);
+                }
+                const laz::CopcReadStats st = copc.stats();  // before allNodes() reads the remaining hierarchy pages
+                copcReport = {{"nodes_read", st.nodesDecoded}, {"bytes_read", st.totalBytes()}, {"file_bytes", copc.fileSize()}};
+                copcReport["nodes"] = copc.allNodes().size();
+            } else {
+                const PointCloud tile = readPointCloud(s);
+                tilePoints = tile.size();
+                tileUsed = assign(tile);
             }
-            for (const auto& [offset, node] : nodes) {
-                const PointCloud part = copc.toCloud(copc.decodeNode(node));
-                tilePoints += part.size();
-                tileUsed += assign(part);
-            }
-            const laz::CopcReadStats st = copc.stats();  // before allNodes() reads the remaining hierarchy pages
-            copcReport = {{"nodes_read", st.nodesDecoded}, {"bytes_read", st.totalBytes()}, {"file_bytes", copc.fileSize()}};
-            copcReport["nodes"] = copc.allNodes().size();
-        } else {
-            const PointCloud tile = readPointCloud(s);
-            tilePoints = tile.size();
-            tileUsed = assign(tile);
+        } catch (const FileError& e) {
+            total += tilePoints;
+            used += tileUsed;
+            unreadable.push_back(s);
+            tiles.push_back({{"file", s}, {"points", tilePoints}, {"assigned", tileUsed}, {"seconds", secondsSince(tt)}, {"error", e.what()}});
+            continue;
         }
         total += tilePoints;
         used += tileUsed;
@@ -289,11 +300,12 @@ Manifest planCity(const PlanOptions& o) {
     for (std::size_t b = 0; b < ids.size(); ++b) {
         const std::size_t n = assigned[b].cloud.size();
         if (n < o.minPoints) {
-            m.skipped.push_back({{"id", ids[b]},
-                                 {"points", n},
-                                 {"reason", m.scans.empty() ? std::string("the plan was given no scan")
-                                            : n == 0           ? "no scan point within " + metres(o.buffer) + " m of its footprint"
-                                                   : std::to_string(n) + " scan points within the buffer, fewer than --min-points " + std::to_string(o.minPoints)}});
+            std::string reason = m.scans.empty() ? std::string("the plan was given no scan")
+                                 : n == 0        ? "no scan point within " + metres(o.buffer) + " m of its footprint"
+                                                 : std::to_string(n) + " scan points within the buffer, fewer than --min-points " + std::to_string(o.minPoints);
+            if (!unreadable.empty())
+                reason += " (" + std::to_string(unreadable.size()) + " scan tile(s) could not be read, e.g. " + unreadable.front() + ": see the plan report)";
+            m.skipped.push_back({{"id", ids[b]}, {"points", n}, {"reason", reason}});
             continue;
         }
         if (o.groupPoints == 0 || currentPoints + n > o.groupPoints) flush();
@@ -316,7 +328,8 @@ Manifest planCity(const PlanOptions& o) {
             writePointCloud(jobPath(o.jobDir, jb.points), assigned[b].cloud);
         }
     m.planReport = {{"buildings_selected", ids.size()}, {"jobs", m.jobs.size()}, {"skipped", m.skipped.size()},
-                    {"points_read", total}, {"points_assigned", used}, {"tiles", tiles}, {"seconds", secondsSince(t0)}};
+                    {"points_read", total}, {"points_assigned", used}, {"tiles", tiles}, {"tiles_unreadable", unreadable.size()},
+                    {"seconds", secondsSince(t0)}};
     writeManifest(o.jobDir, m);
     return m;
 }
