@@ -80,12 +80,21 @@ sculpt::SculptOptions sculptOptions(const ActionArgs& a) {
     return o;
 }
 
+// The file the coarse model came from when it is a mesh layer read as it is (a moved layer, or the
+// box fitted to the scan, has none): a city model output then keeps that tile.
+std::string coarseSource(const Document& doc, const ActionArgs& a) {
+    if (a.stringOr("mesh", "") == "none" || !(hasScanLayer(doc, false) || a.has("mesh"))) return "";
+    const ScanLayer& l = layerOf(doc, a, "mesh", false);
+    return l.hasTransform() ? "" : l.sourcePath;
+}
+
 void sculptToFile(const Document& doc, const ActionArgs& a) {
     const std::string out = a.filePath(a.string("out"));
     const TemplateFileIo& io = templateFileIo("sculpt");
-    const lidar::DocumentSculptInput in = lidar::sculptInputFromDocument(doc, coarseModel(doc, a));
+    const Mesh coarse = coarseModel(doc, a);
+    const lidar::DocumentSculptInput in = lidar::sculptInputFromDocument(doc, coarse);
     const sculpt::SculptResult r = lidar::sculptDocumentInput(in, sculptOptions(a));
-    io.writeMesh(out, r.mesh);
+    io.writeModel(out, r.mesh, coarseSource(doc, a), coarse);
 }
 
 }  // namespace
@@ -98,7 +107,7 @@ void installTemplateFileIo(TemplateFileIo io) {
 const TemplateFileIo& templateFileIo(const std::string& what) {
     std::lock_guard<std::mutex> lock(ioMutex());
     const TemplateFileIo& io = installedIo();
-    if (!io.readTemplate || !io.writeMesh)
+    if (!io.readTemplate || !io.writeModel)
         throw UnsupportedError(what, "this program has no file access for templates and meshes (installTemplateFileIo was not called)");
     return io;
 }
@@ -298,11 +307,12 @@ void registerTemplateActions(ActionRegistry& r) {
            }});
     r.add({"sculpt", "Sculpt detailed model", "sculpt out=PATH [exact=1] [mesh=LAYER|none] [scan=LAYER]",
            "Sculpts every placed template into the coarse model rectified onto the LiDAR walls (boolean union/difference, Algorithm 1) "
-           "and writes the closed mesh as OBJ, PLY or OFF (by extension); exact=1 uses Nef polyhedra.",
+           "and writes it by extension: a closed mesh (OBJ, PLY, OFF) or a semantic LoD3 city model (CityJSON, CityGML, glTF; a building of a "
+           "city tile is written back into its tile); exact=1 uses Nef polyhedra.",
            "", OpCategory::None, hasLidarFacade, [](Session& s, const ActionArgs& a) { sculptToFile(s.document(), a); }});
     r.add({"enhance", "Enhance with templates", "enhance out=PATH [templates=A.offc,B.offc] [scan=] [mesh=LAYER|none] [walls=K] [h=] [w=] [alpha=] [lambda=] [exact=1]",
            "facade-split, fit-templates and sculpt in one go: the walls become façades with their templates placed (one undoable step) and "
-           "the detailed mesh is written to out.",
+           "the detailed model is written to out (by extension, as sculpt).",
            "", OpCategory::Split, [](const Session& s) { return hasScanLayer(s.document(), true); },
            [](Session& s, const ActionArgs& a) {
                Document& doc = s.document();

@@ -27,7 +27,9 @@ namespace fenestra {
 
 struct TemplateFileIo {
     std::function<CodedPlanarMesh(const std::string& path)> readTemplate;          // .offc (io/offc_io.h readCodedMesh)
-    std::function<void(const std::string& path, const Mesh& mesh)> writeMesh;     // OBJ/PLY/OFF (io/mesh_io.h writeMesh)
+    /// The sculpted model, by extension (io/scan_layer_io.h writeDetailedModel): a mesh, or a city
+    /// model keeping the tile of `coarseSource` ("TILE#ID") or made of one building over `coarse`.
+    std::function<void(const std::string& path, const Mesh& detailed, const std::string& coarseSource, const Mesh& coarse)> writeModel;
 };
 
 /// Sets the process-wide file access of the template actions (call before running them).

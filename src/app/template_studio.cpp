@@ -8,6 +8,7 @@
 #include "algo/template_actions.h"
 #include "io/mesh_io.h"
 #include "io/offc_io.h"
+#include "io/scan_layer_io.h"
 #include "model/actions/action_progress.h"
 #include "model/commands/template_commands.h"
 #include "model/error.h"
@@ -129,7 +130,7 @@ private:
 TemplateStudio::TemplateStudio(ActionRegistry& actions, Studio& studio) : m_studio(studio) {
     registerActions(actions);
     // The template actions read .offc and write meshes through this hook (algo does not link io).
-    installTemplateFileIo({[](const std::string& p) { return readCodedMesh(p); }, [](const std::string& p, const Mesh& m) { writeMesh(p, m); }});
+    installTemplateFileIo({[](const std::string& p) { return readCodedMesh(p); }, writeDetailedModel});
     // Redraw when the worker has news: an empty event wakes glfwWaitEvents (thread-safe in GLFW).
     m_tasks.setWakeUp([] { glfwPostEmptyEvent(); });
 }

@@ -25,6 +25,7 @@
 #include "io/city_model_io.h"
 #include "io/mesh_io.h"
 #include "io/offc_io.h"
+#include "io/scan_layer_io.h"
 #include "io/point_cloud_io.h"
 #include "model/atomic_file.h"
 #include "model/error.h"
@@ -42,7 +43,7 @@ namespace fenestra::cli {
 namespace {
 
 const bool kFileIoInstalled = [] {
-    installTemplateFileIo({[](const std::string& p) { return readCodedMesh(p); }, [](const std::string& p, const Mesh& m) { writeMesh(p, m); }});
+    installTemplateFileIo({[](const std::string& p) { return readCodedMesh(p); }, writeDetailedModel});
     return true;
 }();
 

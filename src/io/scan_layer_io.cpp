@@ -41,12 +41,51 @@ std::string cityBuildingSource(const std::string& tilePath, const std::string& b
 
 Mesh cityBuildingMesh(const CityModel& model, const std::string& id) { return mergeCoplanarFaces(cityObjectMesh(model, id)); }
 
-Mesh readMeshLayerFile(const std::string& source) {
+namespace {
+
+// "TILE#ID" split into the tile and the id when it names a building of a city model file that
+// exists under that name (a real file whose name contains '#' is a file).
+bool splitCitySource(const std::string& source, std::string& tile, std::string& id) {
     const auto hash = source.rfind('#');
     std::error_code ec;
-    if (hash == std::string::npos || std::filesystem::exists(source, ec)) return readMesh(source);
-    const std::string tile = source.substr(0, hash), id = source.substr(hash + 1);
-    if (!isCityModelFile(tile)) return readMesh(source);
+    if (hash == std::string::npos || std::filesystem::exists(source, ec)) return false;
+    tile = source.substr(0, hash);
+    id = source.substr(hash + 1);
+    return isCityModelFile(tile);
+}
+
+}  // namespace
+
+void writeDetailedModel(const std::string& path, const Mesh& detailed, const std::string& coarseSource, const Mesh& coarse) {
+    if (!isCityModelOutput(path)) {
+        writeMesh(path, detailed);
+        return;
+    }
+    std::string tile, id;
+    CityModel model;
+    if (splitCitySource(coarseSource, tile, id)) {
+        model = readCityModel(tile);
+    } else {
+        CityObject b;
+        b.id = std::filesystem::path(path).stem().string();
+        if (const auto dot = b.id.find('.'); dot != std::string::npos) b.id.resize(dot);  // X.city.json -> X
+        if (!coarse.faces.empty()) {
+            CityGeometry g;
+            g.type = "Solid";
+            g.lod = "2";
+            g.mesh = coarse;
+            b.geometries.push_back(std::move(g));
+        }
+        id = b.id;
+        model.objects.push_back(std::move(b));
+    }
+    setLod3Solid(model, id, detailed);
+    writeCityModel(model, path);
+}
+
+Mesh readMeshLayerFile(const std::string& source) {
+    std::string tile, id;
+    if (!splitCitySource(source, tile, id)) return readMesh(source);
     const CityModel model = readCityModel(tile);
     try {
         return cityBuildingMesh(model, id);

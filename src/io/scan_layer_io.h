@@ -29,4 +29,13 @@ Mesh cityBuildingMesh(const CityModel& model, const std::string& id);
 /// (an unknown id as InvalidArgumentError naming the tile).
 Mesh readMeshLayerFile(const std::string& source);
 
+/// Writes a sculpted model chosen by `path`'s extension: a mesh (.obj .ply .off, writeMesh) or a
+/// city model (isCityModelOutput: .city.json .json .jsonl .gml .xml .glb) whose LoD3 solid is
+/// `detailed` with its semantic faceLabels (setLod3Solid). For a city model, when `coarseSource` is
+/// a building of a tile ("TILE#ID", the studio's City view) the whole tile is written with that
+/// building's LoD3 set, so every id, attribute and the CRS of the tile are kept; otherwise the model
+/// holds one Building named after the output's stem, with `coarse` as its LoD2 solid unless empty.
+/// Throws what readCityModel/writeCityModel/writeMesh throw.
+void writeDetailedModel(const std::string& path, const Mesh& detailed, const std::string& coarseSource = "", const Mesh& coarse = Mesh{});
+
 }  // namespace fenestra

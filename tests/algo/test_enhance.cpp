@@ -8,9 +8,11 @@
 #include "algo/synth/building_spec.h"
 #include "algo/synth/ground_truth.h"
 #include "algo/template_actions.h"
+#include "io/city_model_io.h"
 #include "io/mesh_io.h"
 #include "io/offc_io.h"
 #include "io/point_cloud_io.h"
+#include "io/scan_layer_io.h"
 #include "model/actions/action_progress.h"
 #include "model/actions/action_registry.h"
 #include "model/error.h"
@@ -52,7 +54,7 @@ std::vector<CodedPlanarMesh> templates() {
             rectangleTemplate("wide", 2.4, 1.8, {kRecess})};
 }
 
-void installIo() { installTemplateFileIo({[](const std::string& p) { return readCodedMesh(p); }, [](const std::string& p, const Mesh& m) { writeMesh(p, m); }}); }
+void installIo() { installTemplateFileIo({[](const std::string& p) { return readCodedMesh(p); }, writeDetailedModel}); }
 
 // A session holding the synthetic scan and its coarse model as layers. With `dir`, the layers are
 // also written there and name their files, as layers the studio opened do (a project can only
@@ -206,6 +208,74 @@ TEST(TemplateActions, FitAssignSculptAreUndoableStepsOnTheDocument) {
     s.undoStack().undo();  // the fitting
     EXPECT_EQ(canonicalDump(s.document()), before);
     EXPECT_THROW(reg.run(s, "template-remove", args(dir.path().string(), {"nope"}, {})), InvalidArgumentError);
+}
+
+// The studio's sculpt writes what the CLI's enhance writes: by extension, a semantic LoD3 city model.
+// On its own the model is one building (its LoD2 the coarse model); when the coarse model is a
+// building of a city tile ("TILE#ID", as the City view's Ctrl+L makes it), the whole tile comes back
+// with that building's LoD3 added and the other buildings, attributes and CRS as they were.
+TEST(TemplateActions, SculptWritesASemanticCityModelAndKeepsTheTileItCameFrom) {
+    installIo();
+    TempDir dir;
+    for (const auto& t : templates()) writeCodedMesh(dir.file(t.name + ".offc"), t);
+    const ActionRegistry reg = makeStandardActions();
+
+    CityModel tile;
+    tile.crs = "https://www.opengis.net/def/crs/EPSG/0/7415";
+    CityObject grid;
+    grid.id = "GRID";
+    grid.attributes = {{"storeys", 5}};
+    CityGeometry lod2;
+    lod2.type = "Solid";
+    lod2.lod = "2";
+    lod2.mesh = scan().coarse;
+    grid.geometries.push_back(lod2);
+    CityObject other = grid;
+    other.id = "OTHER";
+    other.attributes = {{"name", "the neighbour"}};
+    for (auto& v : other.geometries[0].mesh.vertices) v.x += 60.0;
+    tile.objects = {grid, other};
+    const std::string tilePath = dir.file("tile.city.json");
+    writeCityModel(tile, tilePath);
+
+    for (const bool fromTile : {false, true}) {
+        Session s = scanSession(dir.path().string());
+        if (fromTile) {  // the mesh layer is building GRID of the tile, read as the studio reads it
+            for (const ScanLayer& l : s.document().scans().all())
+                if (l.mesh) {
+                    ScanLayer& edit = s.document().scans().edit(l.id);
+                    edit.sourcePath = cityBuildingSource(tilePath, "GRID");
+                    edit.mesh = std::make_shared<const Mesh>(readMeshLayerFile(edit.sourcePath));
+                    break;
+                }
+        }
+        reg.run(s, "facade-split", args(dir.path().string(), {}, {}));
+        reg.run(s, "template-load", args(dir.path().string(), {"window.offc"}, {}));
+        reg.run(s, "fit-templates", args(dir.path().string(), {}, {}));
+        const std::size_t placed = s.document().shapesUsingTemplate("window").size();
+        ASSERT_GE(placed, 28u);
+        const std::string out = fromTile ? "tile_lod3.city.json" : "detailed.city.json";
+        reg.run(s, "sculpt", args(dir.path().string(), {}, {{"out", out}}));
+
+        const CityModel m = readCityModel(dir.file(out));
+        const std::string id = fromTile ? "GRID" : "detailed";
+        ASSERT_NE(m.find(id), nullptr) << out;
+        EXPECT_EQ(m.buildingIds().size(), fromTile ? 2u : 1u) << out;
+        const CityObject& b = *m.find(id);
+        const CityGeometry* lod3 = b.geometryAt(3.0);
+        ASSERT_NE(lod3, nullptr) << out;
+        EXPECT_NE(b.geometryAt(2.0), nullptr) << out << ": the LoD2 is kept";
+        std::size_t windows = 0;
+        for (const SemanticSurface& sf : lod3->surfaces) windows += sf.type == "Window";
+        EXPECT_EQ(windows, placed) << out << ": one Window surface per placed window template";
+        if (fromTile) {
+            EXPECT_EQ(b.attributes, grid.attributes);
+            ASSERT_NE(m.find("OTHER"), nullptr);
+            EXPECT_EQ(m.find("OTHER")->attributes, other.attributes);
+            EXPECT_EQ(m.find("OTHER")->geometryAt(3.0), nullptr) << "the neighbour was not sculpted";
+            EXPECT_EQ(crsEpsgCode(m.crs), 7415);
+        }
+    }
 }
 
 TEST(TemplateActions, EnhanceIsOneStepAndSavesASelfContainedProject) {
