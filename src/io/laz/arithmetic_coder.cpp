@@ -34,7 +34,7 @@ void BitModel::update() {
 
 SymbolModel::SymbolModel(uint32_t symbols) : m_symbols(symbols) {
     if (symbols < 2 || symbols > 2048) throw std::invalid_argument("laz::SymbolModel: 2..2048 symbols");
-    if (symbols > 2) {
+    {
         // Decoder lookup table of 2^bits entries, about 4 entries per symbol: a frequent symbol
         // covers many entries, so most lookups land on an entry holding one symbol and need no
         // bisection (whose data-dependent loop mispredicts). The table only speeds up the search;

@@ -46,8 +46,8 @@ public:
     void update();
 };
 
-/// Adaptive model of `symbols` events, 2..2048 (LASzip's ArithmeticModel). Symbols of models with
-/// more than 2 symbols are decoded through a lookup table of 2^k entries (about 4 per symbol).
+/// Adaptive model of `symbols` events, 2..2048 (LASzip's ArithmeticModel). Decoders find a symbol
+/// through a lookup table of 2^k entries (about 4 per symbol) and a short bisection.
 class SymbolModel {
 public:
     explicit SymbolModel(uint32_t symbols = 2);
@@ -62,7 +62,7 @@ public:
     uint32_t symbols() const { return m_symbols; }
 
     // State used by the coder. The three arrays live in one allocation (distribution, counts,
-    // lookup table) so a decode touches few cache lines; decoderTable is null for 2 symbols.
+    // lookup table) so a decode touches few cache lines.
     uint32_t* distribution = nullptr;
     uint32_t* symbolCount = nullptr;
     uint32_t* decoderTable = nullptr;
@@ -305,42 +305,26 @@ private:
 // ---- inline hot paths -------------------------------------------------------------------------
 
 inline uint32_t ArithmeticDecoder::decodeSymbol(SymbolModel& m) {
-    uint32_t sym, x, y = m_length;
+    // Table lookup narrows the search (usually to one symbol), bisection finishes it.
     const uint32_t* dist = m.distribution;
-    if (m.decoderTable) {
-        // Table lookup narrows the search (usually to one symbol), bisection finishes it.
-        m_length >>= kDmLengthShift;
-        const uint32_t dv = m_value / m_length;
-        uint32_t t = dv >> m.tableShift;
-        t = t > m.tableSize ? m.tableSize : t;  // only corrupt input gets here (value >= length)
-        sym = m.decoderTable[t];
-        uint32_t n = m.decoderTable[t + 1] + 1;
-        while (n > sym + 1) {
-            const uint32_t k = (sym + n) >> 1;
-            // Selects through a mask: the comparison is data-dependent, a mispredicted branch
-            // costs more than both sides.
-            const uint32_t below = 0u - uint32_t(dist[k] <= dv);  // all ones: the symbol is >= k
-            sym = (k & below) | (sym & ~below);
-            n = (n & below) | (k & ~below);
-        }
-        x = dist[sym] * m_length;
-        const uint32_t yNext = dist[sym + 1] * m_length;  // past the last symbol: symbolCount[0], unused
-        y = sym != m.lastSymbol ? yNext : y;
-    } else {
-        // Small alphabets: bisection over the cumulative distribution with multiplications only.
-        x = sym = 0;
-        m_length >>= kDmLengthShift;
-        uint32_t n = m.symbols();
-        uint32_t k = n >> 1;
-        do {
-            const uint32_t z = m_length * dist[k];
-            const bool above = z > m_value;
-            n = above ? k : n;
-            y = above ? z : y;
-            sym = above ? sym : k;
-            x = above ? x : z;
-        } while ((k = (sym + n) >> 1) != sym);
+    uint32_t y = m_length;
+    m_length >>= kDmLengthShift;
+    const uint32_t dv = m_value / m_length;
+    uint32_t t = dv >> m.tableShift;
+    t = t > m.tableSize ? m.tableSize : t;  // only corrupt input gets here (value >= length)
+    uint32_t sym = m.decoderTable[t];
+    uint32_t n = m.decoderTable[t + 1] + 1;
+    while (n > sym + 1) {
+        const uint32_t k = (sym + n) >> 1;
+        // Selects through a mask: the comparison is data-dependent, a mispredicted branch costs
+        // more than both sides.
+        const uint32_t below = 0u - uint32_t(dist[k] <= dv);  // all ones: the symbol is >= k
+        sym = (k & below) | (sym & ~below);
+        n = (n & below) | (k & ~below);
     }
+    const uint32_t x = dist[sym] * m_length;
+    const uint32_t yNext = dist[sym + 1] * m_length;  // past the last symbol: symbolCount[0], unused
+    y = sym != m.lastSymbol ? yNext : y;
     m_value -= x;
     m_length = y - x;
     normalize();
