@@ -5,7 +5,8 @@
 // scan lines with multiple returns, two interleaved GPS sequences, colour patches).
 //
 // Environment: FENESTRA_BENCH_LAZ_POINTS (default 5000000), FENESTRA_BENCH_LAZ_BIG_POINTS
-// (points of the memory file, default 40000000, about 230 MB of LAZ; 0 skips it).
+// (points of the memory file, default 105000000: about 1.04 GB of LAZ at these records' 9.9 bytes
+// per point, the "info on a 1 GB LAZ"; 0 skips it; the file is deleted afterwards).
 
 #include "io/laz/laz_point_cloud.h"
 #include "io/laz/laz_reader.h"
@@ -264,7 +265,7 @@ void memory(uint64_t points, const std::string& dir) {
 
 int main() {
     const uint64_t points = envCount("FENESTRA_BENCH_LAZ_POINTS", 5000000);
-    const uint64_t big = envCount("FENESTRA_BENCH_LAZ_BIG_POINTS", 40000000);
+    const uint64_t big = envCount("FENESTRA_BENCH_LAZ_BIG_POINTS", 105000000);
     const std::string dir = (std::filesystem::temp_directory_path() / ("bench_laz_" + std::to_string(::getpid()))).string();
     std::filesystem::create_directories(dir);
     std::printf("bench_laz: single-core speeds (run under taskset -c 0); load average at start: ");
