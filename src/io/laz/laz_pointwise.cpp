@@ -23,26 +23,10 @@ namespace {
 
 // ---- little-endian field access ----------------------------------------------------------------
 
-inline int32_t ld32(const uint8_t* p) {
-    int32_t v;
-    std::memcpy(&v, p, 4);
-    return v;
-}
-inline uint32_t ldu32(const uint8_t* p) {
-    uint32_t v;
-    std::memcpy(&v, p, 4);
-    return v;
-}
-inline uint16_t ld16(const uint8_t* p) {
-    uint16_t v;
-    std::memcpy(&v, p, 2);
-    return v;
-}
-inline uint64_t ld64(const uint8_t* p) {
-    uint64_t v;
-    std::memcpy(&v, p, 8);
-    return v;
-}
+inline int32_t ld32(const uint8_t* p) { return loadLE<int32_t>(p); }
+inline uint32_t ldu32(const uint8_t* p) { return loadLE<uint32_t>(p); }
+inline uint16_t ld16(const uint8_t* p) { return loadLE<uint16_t>(p); }
+inline uint64_t ld64(const uint8_t* p) { return loadLE<uint64_t>(p); }
 inline void st32(uint8_t* p, uint32_t v) { std::memcpy(p, &v, 4); }
 inline void st16(uint8_t* p, uint16_t v) { std::memcpy(p, &v, 2); }
 inline void st64(uint8_t* p, uint64_t v) { std::memcpy(p, &v, 8); }
