@@ -8,6 +8,12 @@ add_library(fenestra_imgui_backends STATIC
   ${FENESTRA_IMGUI_BACKENDS}/imgui_impl_opengl3.cpp)
 target_include_directories(fenestra_imgui_backends SYSTEM PUBLIC /usr/include/imgui /usr/include/imgui/backends)
 target_link_libraries(fenestra_imgui_backends PUBLIC PkgConfig::IMGUI glfw ${CMAKE_DL_LIBS})
+if(FENESTRA_SANITIZE)
+  # Debian's imgui_impl_opengl3_loader.h fills its 53-entry `ptr` array from 54 names (the 54th
+  # lands in the union's larger struct): UBSan's bounds check aborts every studio at
+  # ImGui_ImplOpenGL3_Init. Only that check, only for the Debian backend sources (issue 15).
+  target_compile_options(fenestra_imgui_backends PRIVATE -fno-sanitize=bounds)
+endif()
 
 file(GLOB STUDIO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM STUDIO_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
