@@ -9,6 +9,7 @@
 #include "algo/lidar/wall_mapping.h"
 #include "algo/synth/building_spec.h"
 #include "algo/synth/ground_truth.h"
+#include "io/image_io.h"
 #include "io/mesh_io.h"
 #include "io/point_cloud_io.h"
 #include "model/atomic_file.h"
@@ -302,9 +303,12 @@ TEST(LidarFacadeDocument, WallBecomesAnEditableFacade) {
     const auto roots = addWallFacades(s.undoStack(), r, sc.out.scan.cloud, (dir / "p.fenestra").string(), "wall");
     ASSERT_EQ(roots.size(), 1u);
     EXPECT_EQ(s.undoStack().size(), 1u) << "one undo step";
-    EXPECT_TRUE(std::filesystem::exists(dir / "p_wall_0.png"));
     Document& doc = s.document();
     const Facade& f = doc.facades()[0];
+    // The façade's photo is the wall's raster, written beside the project at the façade's size.
+    const ImageRgb8 raster = loadImage((dir / "p_wall_0.png").string());
+    EXPECT_EQ(raster.width, f.imageWidth);
+    EXPECT_EQ(raster.height, f.imageHeight);
     ASSERT_TRUE(f.wallFrame.has_value());
     EXPECT_NEAR(f.metresPerUnit, 0.02, 1e-12);
     // Pixel (0, imageHeight) is the wall's lower-left corner: the frame origin.

@@ -120,15 +120,36 @@ TEST_F(CityStreet, SynthWritesModelsTilesTruthAndTemplates) {
     ASSERT_EQ(summary.at("buildings").size(), 4u);
     std::size_t tilePoints = 0;
     for (const auto& t : summary.at("tiles")) {
-        EXPECT_TRUE(fs::exists(t.at("file").get<std::string>()));
+        // Each tile is a LAS/LAZ file whose header (read here by hand) counts the points the summary says.
+        std::ifstream in(t.at("file").get<std::string>(), std::ios::binary);
+        std::array<char, 255> h{};
+        ASSERT_TRUE(in.read(h.data(), h.size())) << t.dump();
+        EXPECT_EQ(std::string(h.data(), 4), "LASF") << t.dump();
+        std::uint32_t legacy = 0;
+        std::uint64_t count14 = 0;
+        std::memcpy(&legacy, h.data() + 107, 4);
+        std::memcpy(&count14, h.data() + 247, 8);
+        const std::uint64_t n = (h[24] == 1 && h[25] >= 4 && count14 > 0) ? count14 : legacy;
+        EXPECT_EQ(n, t.at("points").get<std::uint64_t>()) << t.dump();
         tilePoints += t.at("points").get<std::size_t>();
     }
     EXPECT_EQ(tilePoints, summary.at("points").get<std::size_t>());
     EXPECT_GE(summary.at("tiles").size(), 2u);  // 4 buildings of ≥ 8.4 m in 30 m tiles
     const nlohmann::json city = readJson(street() + "/street.city.json");
     EXPECT_EQ(city.at("CityObjects").size(), 4u);
-    EXPECT_TRUE(fs::exists(street() + "/street.gml"));
-    for (const auto& b : summary.at("buildings")) EXPECT_TRUE(fs::exists(b.at("truth").get<std::string>()));
+    // The CityGML twin holds the same four buildings.
+    std::ifstream gml(street() + "/street.gml");
+    const std::string gmlText((std::istreambuf_iterator<char>(gml)), std::istreambuf_iterator<char>());
+    std::size_t buildings = 0;
+    for (std::size_t at = gmlText.find("<bldg:Building "); at != std::string::npos; at = gmlText.find("<bldg:Building ", at + 1)) ++buildings;
+    EXPECT_EQ(buildings, 4u);
+    // Every building's truth names it and counts the points the summary gives it.
+    for (const auto& b : summary.at("buildings")) {
+        const nlohmann::json truth = readJson(b.at("truth").get<std::string>());
+        EXPECT_EQ(truth.at("building").at("name"), b.at("id")) << b.dump();
+        EXPECT_EQ(truth.at("scan").at("points"), b.at("points")) << b.dump();
+        EXPECT_FALSE(truth.at("walls").empty()) << b.dump();
+    }
 }
 
 TEST_F(CityStreet, PlanRunStatusMergeEnhanceEveryBuilding) {
