@@ -108,7 +108,13 @@ PointCloud readPcdPoints(const std::string& path, PointCloudFileInfo& info) {
                     if (fields[i].size != 1 && fields[i].size != 2 && fields[i].size != 4 && fields[i].size != 8)
                         throw ParseError(path, where, "PCD field size must be 1, 2, 4 or 8");
                 } else {
+                    // PCL's widest descriptor (SHOT colour) has 1344 elements; a count beyond any
+                    // real field would only make the reader allocate names for billions of columns.
+                    constexpr std::size_t kMaxCount = 4096;
                     fields[i].count = parseCount(w[i + 1], where);
+                    if (fields[i].count < 1 || fields[i].count > kMaxCount)
+                        throw ParseError(path, where, "PCD COUNT of field " + quoteToken(fields[i].name) + " is " + std::string(w[i + 1]) +
+                                                          ", expected 1 to " + std::to_string(kMaxCount));
                 }
             }
         } else if (key == "WIDTH" && w.size() >= 2) {

@@ -82,4 +82,11 @@ TEST(Pcd, CompressedIsUnsupportedAndBadHeadersNameTheLine) {
     writeBytes(dir.file("e.pcd"), header("x y z", "4 4 4", "F F F", "1 1 1", 2, 1, "ascii") + "1 2 3\n4 5\n");
     EXPECT_NE(messageOf<ParseError>([&] { readPointCloud(dir.file("e.pcd")); }).find("e.pcd: line 13: expected 3 values, found 2"),
               std::string::npos);
+    // A COUNT no field has (found by fuzz_pcd: the reader named 8e17 columns and ran out of memory),
+    // and a COUNT of 0, name the field and the line.
+    writeBytes(dir.file("f.pcd"), header("x y z i", "4 4 4 4", "F F F F", "1 1 1 829924277581757", 1, 1, "ascii") + "1 2 3 4\n");
+    EXPECT_NE(messageOf<ParseError>([&] { readPointCloud(dir.file("f.pcd")); }).find("f.pcd: line 6: PCD COUNT of field 'i' is 829924277581757, expected 1 to 4096"),
+              std::string::npos);
+    writeBytes(dir.file("g.pcd"), header("x y z", "4 4 4", "F F F", "1 0 1", 1, 1, "ascii") + "1 2 3\n");
+    EXPECT_NE(messageOf<ParseError>([&] { readPointCloud(dir.file("g.pcd")); }).find("PCD COUNT of field 'y' is 0"), std::string::npos);
 }
