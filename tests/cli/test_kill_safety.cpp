@@ -18,6 +18,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <random>
 
@@ -142,4 +143,42 @@ TEST(KillSafety, ConvertAndExportOutputsAreCompleteOrAbsent) {
         EXPECT_GE(t.kills, 6) << w.name;
         EXPECT_GE(t.insideWrite, 3) << w.name << ": too few kills inside the write";
     }
+}
+
+// enhance's outputs (the detailed model, here as CityJSON, and its JSON report) are complete or
+// absent after a SIGKILL at any moment of their writing, and a complete one equals an uninterrupted
+// run's byte for byte (the bundled sample scan and its coarse model).
+TEST(KillSafety, EnhanceOutputsAreCompleteOrAbsent) {
+    TempDir dir;
+    const std::string src = FENESTRA_SOURCE_DIR;
+    std::ofstream(dir.file("window.offc")) << "OFFC\n4 1 4\n0 0 0\n1.4 0 0\n1.4 1.8 0\n0 1.8 0\n4 0 1 2 3 \"{-(0.25/0)$}\"\n";
+    const std::vector<std::string> argv = {FENESTRA_CLI, "enhance", "--scan", src + "/assets/scans/scan.ply", "--mesh", src + "/assets/scans/coarse.obj",
+                                           "--templates", dir.file("window.offc"), "--out", dir.file("out/detailed.city.json")};
+    const std::string out = dir.file("out/detailed.city.json");
+    fs::create_directories(dir.file("out"));
+    const long writeUs = measureWriteUs(argv, out, dir.file("log.txt"));
+    ASSERT_TRUE(fs::exists(out));
+    const std::string reference = readFile(out);
+    ASSERT_NE(reference.find("\"Window\""), std::string::npos) << "the detailed model has Window surfaces";
+    std::mt19937 rng(11);
+    Tally t;
+    for (int i = 0; i < 40 && (t.kills < 8 || t.insideWrite < 4); ++i) {
+        fs::remove_all(dir.file("out"));
+        fs::create_directories(dir.file("out"));
+        const long delay = static_cast<long>(rng() % static_cast<unsigned>(writeUs * 3 / 2 + 1));
+        const KillResult r = runAndKill(argv, out, delay, 0, dir.file("log.txt"));
+        if (r.exitedFirst) continue;
+        ASSERT_FALSE(r.sawInPlaceWrite) << "enhance wrote " << out << " in place";
+        ++t.kills;
+        if (!atomicTempFiles(out).empty()) ++t.insideWrite;
+        if (!fs::exists(out)) {
+            ++t.absent;
+            continue;
+        }
+        ASSERT_EQ(readFile(out), reference) << "kill " << i << " after " << delay << " us left a partial " << out;
+        ++t.fresh;
+    }
+    std::cout << "enhance: write ~" << writeUs << " us; " << t.str() << "\n";
+    EXPECT_GE(t.kills, 4);
+    EXPECT_GE(t.insideWrite, 2) << "too few kills inside the write";
 }
