@@ -5,6 +5,7 @@
 #include "io/city_model_io.h"
 #include "io/file_format.h"
 #include "io/laz/copc.h"
+#include "io/laz/laz_format.h"
 #include "io/mesh_io.h"
 #include "io/offc_io.h"
 #include "io/point_cloud_io.h"
@@ -136,19 +137,22 @@ int lasEpsg(const std::string& path) {
     return code;
 }
 
-// The bounding box a LAS/LAZ header states (bytes 179–226, the same in LAS 1.0–1.4), so a tile
-// that meets no building is never decoded. False when the file is not LAS or the box is unusable.
+// The bounding box a LAS/LAZ header states (parseLasHeader, the LAZ layer's own header reader), so
+// a tile that meets no building is never decoded. False when the file is not LAS or the box is
+// unusable: the tile is then decoded, and a damaged one reported, as any other.
 bool lasBounds(const std::string& path, glm::dvec3& lo, glm::dvec3& hi) {
     FILE* f = std::fopen(path.c_str(), "rb");
     if (!f) return false;
-    unsigned char h[227];
-    const bool ok = std::fread(h, 1, sizeof h, f) == sizeof h && std::memcmp(h, "LASF", 4) == 0;
+    std::uint8_t h[375];  // the LAS 1.4 header; 1.0–1.3 headers are 227 bytes
+    const std::size_t n = std::fread(h, 1, sizeof h, f);
     std::fclose(f);
-    if (!ok) return false;
-    double v[6];  // max x, min x, max y, min y, max z, min z
-    std::memcpy(v, h + 179, sizeof v);
-    hi = {v[0], v[2], v[4]};
-    lo = {v[1], v[3], v[5]};
+    try {
+        const laz::LasHeader las = laz::parseLasHeader(h, n, path);
+        lo = {las.minXYZ[0], las.minXYZ[1], las.minXYZ[2]};
+        hi = {las.maxXYZ[0], las.maxXYZ[1], las.maxXYZ[2]};
+    } catch (const Error&) {
+        return false;
+    }
     return std::isfinite(lo.x + lo.y + lo.z + hi.x + hi.y + hi.z) && lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z;
 }
 
