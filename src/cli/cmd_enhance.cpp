@@ -124,21 +124,7 @@ int run(const Options& o) {
     if (enhanced == 0) throw InvalidArgumentError(o.scan + ": no building could be enhanced (" + jobs.front().error + ")");
 
     if (cityOut) {
-        CityModel model;
-        if (input.model) {
-            model = *input.model;
-        } else {
-            CityObject b;
-            b.id = jobs.front().id;
-            if (jobs.front().coarse) {
-                CityGeometry g;
-                g.type = "Solid";
-                g.lod = "2";
-                g.mesh = *jobs.front().coarse;
-                b.geometries.push_back(std::move(g));
-            }
-            model.objects.push_back(std::move(b));
-        }
+        CityModel model = input.model ? *input.model : singleBuildingModel(jobs.front().id, jobs.front().coarse ? *jobs.front().coarse : Mesh{});
         for (const Job& j : jobs)
             if (j.result) setLod3Solid(model, j.id, j.result->sculpted.mesh);
         writeCityModel(model, o.out);

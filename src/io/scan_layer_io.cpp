@@ -56,6 +56,21 @@ bool splitCitySource(const std::string& source, std::string& tile, std::string& 
 
 }  // namespace
 
+CityModel singleBuildingModel(const std::string& id, const Mesh& coarse) {
+    CityObject b;
+    b.id = id;
+    if (!coarse.faces.empty()) {
+        CityGeometry g;
+        g.type = "Solid";
+        g.lod = "2";
+        g.mesh = coarse;
+        b.geometries.push_back(std::move(g));
+    }
+    CityModel model;
+    model.objects.push_back(std::move(b));
+    return model;
+}
+
 void writeDetailedModel(const std::string& path, const Mesh& detailed, const std::string& coarseSource, const Mesh& coarse) {
     if (!isCityModelOutput(path)) {
         writeMesh(path, detailed);
@@ -66,18 +81,9 @@ void writeDetailedModel(const std::string& path, const Mesh& detailed, const std
     if (splitCitySource(coarseSource, tile, id)) {
         model = readCityModel(tile);
     } else {
-        CityObject b;
-        b.id = std::filesystem::path(path).stem().string();
-        if (const auto dot = b.id.find('.'); dot != std::string::npos) b.id.resize(dot);  // X.city.json -> X
-        if (!coarse.faces.empty()) {
-            CityGeometry g;
-            g.type = "Solid";
-            g.lod = "2";
-            g.mesh = coarse;
-            b.geometries.push_back(std::move(g));
-        }
-        id = b.id;
-        model.objects.push_back(std::move(b));
+        id = std::filesystem::path(path).stem().string();
+        if (const auto dot = id.find('.'); dot != std::string::npos) id.resize(dot);  // X.city.json -> X
+        model = singleBuildingModel(id, coarse);
     }
     setLod3Solid(model, id, detailed);
     writeCityModel(model, path);

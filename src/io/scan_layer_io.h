@@ -29,6 +29,10 @@ Mesh cityBuildingMesh(const CityModel& model, const std::string& id);
 /// (an unknown id as InvalidArgumentError naming the tile).
 Mesh readMeshLayerFile(const std::string& source);
 
+/// A city model of one Building `id` whose LoD2 Solid is `coarse` (none when it is empty): what a
+/// detailed model made without a city model input is written into.
+CityModel singleBuildingModel(const std::string& id, const Mesh& coarse);
+
 /// Writes a sculpted model chosen by `path`'s extension: a mesh (.obj .ply .off, writeMesh) or a
 /// city model (isCityModelOutput: .city.json .json .jsonl .gml .xml .glb) whose LoD3 solid is
 /// `detailed` with its semantic faceLabels (setLod3Solid). For a city model, when `coarseSource` is
