@@ -35,11 +35,13 @@ struct Expected {
     double columnRmsd, floorRmsd;
     std::size_t extraColumns;
 };
-// Building 1: the small gable window at 8.9–10.9 × 7.8–8.6 m is cut by a column line the region's
-// confident floor implies (so 7 of 8), and the 7.76 m truth column line is missed. Building 2: every
-// element alone and all four column lines, but the gable's lower floor line sits 0.4 m above the
-// truth (doors and canopy band join the outside and their outlines are dropped; see the doc).
-constexpr Expected kBuilding1{8, 7, 2, 2, 0.06, 0.08, 1};
+// Building 1: every element alone (8 of 8 since the completion treats the margin beside a shadow as
+// unseen; 7 before: the gable window at 8.9–10.9 × 7.8–8.6 m was cut by a second line at 9.73 m), but
+// the gable region's one column line lies at 9.52 m, not at the truth's 7.76 m: it crosses the window
+// and door below and the gable window, each keeping 60–80 % of its box in one tile (see the doc).
+// Building 2: every element alone and all four column lines, but the gable's lower floor line sits
+// 0.4 m above the truth (doors and canopy band join the outside and their outlines are dropped).
+constexpr Expected kBuilding1{8, 8, 2, 2, 0.06, 0.08, 1};
 constexpr Expected kBuilding2{9, 9, 4, 2, 0.05, 0.3, 1};
 
 }  // namespace

@@ -612,18 +612,33 @@ static void splitRegion(const std::vector<glm::dvec2>& points, double width, dou
                     int all = 0, dark = 0;
                     for (int cy = static_cast<int>(f.bottom / ecell); cy < er && cy * ecell < f.top; ++cy) {
                         ++all;
-                        const int c = comp[static_cast<std::size_t>(cy) * ec + cx];
                         const bool inside = !enclosedOnly || insideHull({(cx + 0.5) * ecell, (cy + 0.5) * ecell});
-                        dark += c >= 0 && bigComp[c] && inside;
+                        // Blind wherever the boundary points were dropped: in a shadow cell and in its 8
+                        // neighbours (splitFacade's nearShadow), where F(L_V) is 0 for lack of evidence too.
+                        // A crown's slanted edge left a strip "seen" as blank wall beside each shadow, and
+                        // the pitch rule then put no element there (tall-ground at 40 %: 1 of 9 columns).
+                        bool blind = false;
+                        for (int y = std::max(0, cy - 1); y <= std::min(er - 1, cy + 1) && !blind; ++y)
+                            for (int x = std::max(0, cx - 1); x <= std::min(ec - 1, cx + 1) && !blind; ++x) {
+                                const int c = comp[static_cast<std::size_t>(y) * ec + x];
+                                blind = c >= 0 && bigComp[c];
+                            }
+                        dark += blind && inside;
                     }
                     sh[static_cast<std::size_t>(cx)] = all > 0 && 2 * dark > all;
                 }
                 return sh;
             };
             const std::vector<char> confShadow = shadowColumns(g.floors[g.confidentFloor], true);
+            // A floor without elements (a blank ground floor: the same spread rule as for the confident
+            // floor) is no donor: its F(L_V) is 0 wherever it saw wall, which says nothing about the
+            // columns of the rows above it (tall-ground at 40 %: it lent its blank stretches under both
+            // crowns, and 3 column lines stood for 9).
             std::vector<int> donors;
             for (int i = 0; i < nf; ++i)
-                if (i != g.confidentFloor && g.floors[i].kind == FloorKind::Regular) donors.push_back(i);
+                if (i != g.confidentFloor && g.floors[i].kind == FloorKind::Regular &&
+                    !(p.replicateNeedsEvidence && 4 * spreadOf[static_cast<std::size_t>(i)] < maxSpread))
+                    donors.push_back(i);
             std::stable_sort(donors.begin(), donors.end(), [&](int a, int b) { return g.floors[a].confidence > g.floors[b].confidence; });
             std::vector<std::vector<std::uint8_t>> donorF(donors.size());
             std::vector<std::vector<char>> donorShadow(donors.size());
@@ -699,7 +714,8 @@ static void splitRegion(const std::vector<glm::dvec2>& points, double width, dou
                             const long a = std::lround(c - width2), b = std::lround(c + width2);
                             if (a <= 0 || b >= static_cast<long>(nx)) continue;
                             // The element itself (the run less the window w) must lie in the unseen stretch.
-                            const long half = std::lround(0.5 * p.w / p.sampleStep);
+                            // Its extent is known to about alpha (ragged boundary points, as above).
+                            const long half = std::lround((0.5 * p.w + g.alpha) / p.sampleStep);
                             bool hidden = true;
                             for (long i = a + half; i < b - half && hidden; ++i) hidden = unknown[static_cast<std::size_t>(i)] != 0;
                             if (!hidden) continue;
