@@ -1,7 +1,9 @@
 // bench_laz: LAZ decode and encode speed, single core, beside laz-perf (npm, WebAssembly under
 // node) decoding the same file in the same run; and the peak memory of a streaming `info` on a
 // large LAZ. Run pinned: `taskset -c 0 build/bench/bench_laz` (the laz-perf child inherits the
-// pinning). Files are made by our writer from scan-like synthetic records (a random walk along
+// pinning). Speeds are given in wall time and in CPU time (ours: this thread's, laz-perf: its
+// process's during the decode loop); with other processes on the machine the CPU-time ratio is the
+// fairer one, as wall time then includes the slices the core spent on them. Files are made by our writer from scan-like synthetic records (a random walk along
 // scan lines with multiple returns, two interleaved GPS sequences, colour patches).
 //
 // Environment: FENESTRA_BENCH_LAZ_POINTS (default 5000000), FENESTRA_BENCH_LAZ_BIG_POINTS
@@ -23,6 +25,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <random>
 #include <string>
@@ -34,6 +37,12 @@ using namespace fenestra::laz;
 namespace {
 
 double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+double threadCpu() {
+    timespec t{};
+    ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
 
 uint64_t envCount(const char* name, uint64_t fallback) {
     const char* v = std::getenv(name);
@@ -128,7 +137,7 @@ LasHeader headerFor(int pdrf, uint16_t len) {
 
 struct NodeResult {
     bool ran = false;
-    double pointsPerSecond = 0;
+    double pointsPerSecond = 0, pointsPerCpuSecond = 0;
     std::string sha, note;
 };
 
@@ -156,10 +165,12 @@ NodeResult runLazPerf(const std::string& file) {
     };
     const double points = std::atof(field("points").c_str());
     const double seconds = std::atof(field("seconds").c_str());
+    const double cpuSeconds = std::atof(field("cpuSeconds").c_str());
     const std::string sha = field("sha256");
     r.sha = sha.size() > 65 ? sha.substr(1, 64) : "";
     r.ran = seconds > 0;
     r.pointsPerSecond = r.ran ? points / seconds : 0;
+    r.pointsPerCpuSecond = r.ran && cpuSeconds > 0 ? points / cpuSeconds : 0;
     return r;
 }
 
@@ -176,21 +187,22 @@ void speed(int pdrf, uint64_t points, const std::string& dir) {
     std::vector<uint8_t> records(points * len);
     gen.fill(records.data(), points);
     const std::string file = dir + "/bench_pdrf" + std::to_string(pdrf) + ".laz";
-    double t0 = now();
+    double t0 = now(), c0 = threadCpu();
     try {
         writeLaz(file, headerFor(pdrf, len), records.data(), points);
     } catch (const UnsupportedError& e) {
         std::printf("PDRF %d: encoder not available (%s)\n", pdrf, e.what());
         return;
     }
-    const double encodeSeconds = now() - t0;
+    const double encodeSeconds = now() - t0, encodeCpu = threadCpu() - c0;
     const double bytes = double(std::filesystem::file_size(file));
 
     const LazReader reader(file);
     uint64_t sum = 1469598103934665603ull;
     t0 = now();
+    c0 = threadCpu();
     const uint64_t decoded = reader.forEachChunk([&](const uint8_t* recs, uint64_t n, uint64_t) { sum = checksum(recs + (n - 1) * len, len, sum); });
-    const double streamSeconds = now() - t0;
+    const double streamSeconds = now() - t0, streamCpu = threadCpu() - c0;
     t0 = now();
     const std::vector<uint8_t> all = reader.decodeAll(1);
     const double allSeconds = now() - t0;
@@ -202,17 +214,21 @@ void speed(int pdrf, uint64_t points, const std::string& dir) {
     const NodeResult lp = runLazPerf(file);
     std::printf("\nPDRF %d, %llu points, %.1f MB LAZ (%.2f bytes/point, %.1f%% of LAS records)\n", pdrf, (unsigned long long)points, bytes / 1e6,
                 bytes / double(points), 100.0 * bytes / double(records.size()));
-    std::printf("  %-44s %8.2f M points/s\n", "encode (ours, 1 thread)", points / encodeSeconds / 1e6);
-    std::printf("  %-44s %8.2f M points/s  (%llu points)\n", "decode streaming (ours, 1 thread)", decoded / streamSeconds / 1e6, (unsigned long long)decoded);
+    std::printf("  %-44s %8.2f M points/s  (CPU time: %.2f)\n", "encode (ours, 1 thread)", points / encodeSeconds / 1e6, points / encodeCpu / 1e6);
+    std::printf("  %-44s %8.2f M points/s  (CPU time: %.2f; %llu points)\n", "decode streaming (ours, 1 thread)", decoded / streamSeconds / 1e6,
+                decoded / streamCpu / 1e6, (unsigned long long)decoded);
     std::printf("  %-44s %8.2f M points/s  (records %s the written ones)\n", "decode whole file (ours, 1 thread)", points / allSeconds / 1e6,
                 same ? "equal" : "DIFFER FROM");
     std::printf("  %-44s %8.2f M points/s  (%u hardware threads)\n", "decode whole file (ours, chunk-parallel)", points / parSeconds / 1e6,
                 std::thread::hardware_concurrency());
     if (lp.ran) {
-        std::printf("  %-44s %8.2f M points/s  (decoded SHA-256 %s...)\n", "decode (laz-perf 0.0.7, WASM under node)", lp.pointsPerSecond / 1e6,
-                    lp.sha.substr(0, 16).c_str());
+        std::printf("  %-44s %8.2f M points/s  (CPU time: %.2f; decoded SHA-256 %s...)\n", "decode (laz-perf 0.0.7, WASM under node)",
+                    lp.pointsPerSecond / 1e6, lp.pointsPerCpuSecond / 1e6, lp.sha.substr(0, 16).c_str());
         std::printf("  ratio ours/laz-perf: decode %.2fx (streaming), encode %.2fx (laz-perf's npm build has no encoder: against its decode)\n",
                     decoded / streamSeconds / lp.pointsPerSecond, points / encodeSeconds / lp.pointsPerSecond);
+        if (lp.pointsPerCpuSecond > 0)
+            std::printf("  ratio in CPU time:   decode %.2fx, encode %.2fx\n", decoded / streamCpu / lp.pointsPerCpuSecond,
+                        points / encodeCpu / lp.pointsPerCpuSecond);
     } else {
         std::printf("  laz-perf: %s\n", lp.note.c_str());
     }
