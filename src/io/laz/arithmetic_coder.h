@@ -24,6 +24,11 @@
 
 namespace fenestra::laz {
 
+// The per-symbol paths below are forced inline: GCC otherwise keeps normalize() and decodeSymbol()
+// out of line (an item codec has dozens of call sites), and every call then stores the coder state
+// to memory and loads it back, on the serial chain from one symbol to the next.
+#define FENESTRA_LAZ_HOT inline __attribute__((always_inline))
+
 // Constants of LASzip's coder (they define the bit stream; do not change).
 inline constexpr uint32_t kAcBufferSize = 1024;
 inline constexpr uint32_t kAcMinLength = 0x01000000u;  // renormalise when length drops below 2^24
@@ -102,7 +107,7 @@ public:
     /// Bytes consumed so far from the span (position of the next byte to read).
     size_t consumed() const { return size_t(m_cur - m_data); }
 
-    uint32_t decodeBit(BitModel& m) {
+    FENESTRA_LAZ_HOT uint32_t decodeBit(BitModel& m) {
         uint32_t x = m.bit0Prob * (m_length >> kBmLengthShift);
         uint32_t sym = (m_value >= x);
         if (sym == 0) {
@@ -117,20 +122,18 @@ public:
         return sym;
     }
 
-    uint32_t decodeSymbol(SymbolModel& m);
+    FENESTRA_LAZ_HOT uint32_t decodeSymbol(SymbolModel& m);
 
     /// Raw bits without a model, 1..32 bits (LASzip's readBits; more than 19 bits split in two).
-    uint32_t readBits(uint32_t bits) {
+    FENESTRA_LAZ_HOT uint32_t readBits(uint32_t bits) {
         if (bits > 19) {
-            uint32_t lower = readShort();
-            bits -= 16;
-            uint32_t upper = readBits(bits) << 16;
-            return upper | lower;
+            const uint32_t lower = readShort();
+            return (readRaw(bits - 16) << 16) | lower;
         }
         return readRaw(bits);
     }
     uint32_t readBit() { return readRaw(1); }
-    uint32_t readShort() { return readRaw(16) & 0xFFFFu; }  // corrupt input can make it exceed 16 bits
+    FENESTRA_LAZ_HOT uint32_t readShort() { return readRaw(16) & 0xFFFFu; }  // corrupt input can make it exceed 16 bits
     uint32_t readInt() {
         uint32_t lower = readShort();
         uint32_t upper = readShort();
@@ -156,14 +159,14 @@ public:
 
 private:
     // `bits` (<= 19) raw bits: the interval is split into 2^bits equal parts.
-    uint32_t readRaw(uint32_t bits) {
+    FENESTRA_LAZ_HOT uint32_t readRaw(uint32_t bits) {
         m_length >>= bits;
         const uint32_t sym = m_value / m_length;
         m_value -= m_length * sym;
         normalize();
         return sym;
     }
-    uint8_t nextByte() {
+    FENESTRA_LAZ_HOT uint8_t nextByte() {
         if (m_cur < m_end) return *m_cur++;
         m_overran = true;
         return 0;
@@ -171,7 +174,7 @@ private:
     // After every decode: shift in as many bytes as the interval needs (0..3) without a branch on
     // how many — whether a symbol renormalises is a coin flip the branch predictor loses half the
     // time. Near the end of the span (and for a zero length, corrupt input) the byte-wise path.
-    void normalize() {
+    FENESTRA_LAZ_HOT void normalize() {
         if (m_end - m_cur >= 4 && m_length != 0) [[likely]] {
             const uint32_t n = uint32_t(__builtin_clz(m_length)) >> 3;  // bytes until length >= 2^24
             uint32_t word;
@@ -184,7 +187,7 @@ private:
             renormalize();
         }
     }
-    void renormalize() {
+    FENESTRA_LAZ_HOT void renormalize() {
         if (m_length == 0) {  // impossible for valid streams; corrupt ones must not loop forever
             m_overran = true;
             m_length = kAcMaxLength;
@@ -213,7 +216,7 @@ public:
         m_length = kAcMaxLength;
     }
 
-    void encodeBit(BitModel& m, uint32_t bit) {
+    FENESTRA_LAZ_HOT void encodeBit(BitModel& m, uint32_t bit) {
         uint32_t x = m.bit0Prob * (m_length >> kBmLengthShift);
         if (bit == 0) {
             m_length = x;
@@ -228,7 +231,7 @@ public:
         if (--m.bitsUntilUpdate == 0) m.update();
     }
 
-    void encodeSymbol(SymbolModel& m, uint32_t sym);
+    FENESTRA_LAZ_HOT void encodeSymbol(SymbolModel& m, uint32_t sym);
 
     void writeBits(uint32_t bits, uint32_t value) {
         if (bits > 19) {
@@ -285,7 +288,7 @@ private:
     // After every code step: emit as many top bytes of base as the interval needs (0..3) without
     // a branch on whether it needs any (a coin flip per symbol). The 4-byte store may write past
     // the bytes kept; the buffer always has room for it.
-    void normalize() {
+    FENESTRA_LAZ_HOT void normalize() {
         if (m_out.size() - m_size < 4) [[unlikely]]
             m_out.resize(m_out.size() < 1024 ? 4096 : 2 * m_out.size());
         const uint32_t n = uint32_t(__builtin_clz(m_length | 1u)) >> 3;  // bytes until length >= 2^24
@@ -304,7 +307,7 @@ private:
 
 // ---- inline hot paths -------------------------------------------------------------------------
 
-inline uint32_t ArithmeticDecoder::decodeSymbol(SymbolModel& m) {
+FENESTRA_LAZ_HOT uint32_t ArithmeticDecoder::decodeSymbol(SymbolModel& m) {
     // Table lookup narrows the search (usually to one symbol), bisection finishes it.
     const uint32_t* dist = m.distribution;
     uint32_t y = m_length;
@@ -333,7 +336,7 @@ inline uint32_t ArithmeticDecoder::decodeSymbol(SymbolModel& m) {
     return sym;
 }
 
-inline void ArithmeticEncoder::encodeSymbol(SymbolModel& m, uint32_t sym) {
+FENESTRA_LAZ_HOT void ArithmeticEncoder::encodeSymbol(SymbolModel& m, uint32_t sym) {
     uint32_t x, initBase = m_base;
     if (sym == m.lastSymbol) {
         // The last symbol's interval ends at the top: no second product needed.

@@ -29,15 +29,15 @@ public:
     /// Back to the initial models (LASzip's initCompressor / initDecompressor).
     void reset();
 
-    void compress(ArithmeticEncoder& enc, int32_t pred, int32_t real, uint32_t context = 0);
-    int32_t decompress(ArithmeticDecoder& dec, int32_t pred, uint32_t context = 0);
+    FENESTRA_LAZ_HOT void compress(ArithmeticEncoder& enc, int32_t pred, int32_t real, uint32_t context = 0);
+    FENESTRA_LAZ_HOT int32_t decompress(ArithmeticDecoder& dec, int32_t pred, uint32_t context = 0);
 
     /// The k (bit band) of the last coded difference; some item codecs use it as a context.
     uint32_t k() const { return m_k; }
 
 private:
-    void writeCorrector(ArithmeticEncoder& enc, int32_t c, SymbolModel& kModel);
-    int32_t readCorrector(ArithmeticDecoder& dec, SymbolModel& kModel);
+    FENESTRA_LAZ_HOT void writeCorrector(ArithmeticEncoder& enc, int32_t c, SymbolModel& kModel);
+    FENESTRA_LAZ_HOT int32_t readCorrector(ArithmeticDecoder& dec, SymbolModel& kModel);
 
     uint32_t m_bits, m_contexts, m_bitsHigh, m_range;
     uint32_t m_corrBits = 0, m_corrRange = 0;
@@ -86,7 +86,7 @@ inline void IntegerCompressor::reset() {
     m_k = 0;
 }
 
-inline void IntegerCompressor::compress(ArithmeticEncoder& enc, int32_t pred, int32_t real, uint32_t context) {
+FENESTRA_LAZ_HOT void IntegerCompressor::compress(ArithmeticEncoder& enc, int32_t pred, int32_t real, uint32_t context) {
     // Difference folded into [corrMin, corrMax] (wrap-around arithmetic, as LASzip's I32 maths).
     int32_t corr = int32_t(uint32_t(real) - uint32_t(pred));
     if (corr < m_corrMin)
@@ -96,7 +96,7 @@ inline void IntegerCompressor::compress(ArithmeticEncoder& enc, int32_t pred, in
     writeCorrector(enc, corr, m_kModels[context]);
 }
 
-inline int32_t IntegerCompressor::decompress(ArithmeticDecoder& dec, int32_t pred, uint32_t context) {
+FENESTRA_LAZ_HOT int32_t IntegerCompressor::decompress(ArithmeticDecoder& dec, int32_t pred, uint32_t context) {
     // Folded back into [0, corrRange) (a no-op for 32-bit values, whose corrRange is 0). Selects,
     // not branches: the sign of a sum is data.
     const uint32_t real = uint32_t(pred) + uint32_t(readCorrector(dec, m_kModels[context]));
@@ -104,14 +104,11 @@ inline int32_t IntegerCompressor::decompress(ArithmeticDecoder& dec, int32_t pre
     return int32_t(int32_t(real) < 0 ? up : (real >= m_corrRange ? down : real));
 }
 
-inline void IntegerCompressor::writeCorrector(ArithmeticEncoder& enc, int32_t c, SymbolModel& kModel) {
+FENESTRA_LAZ_HOT void IntegerCompressor::writeCorrector(ArithmeticEncoder& enc, int32_t c, SymbolModel& kModel) {
     // k: the smallest band [-(2^k - 1), 2^k] containing c.
-    uint32_t c1 = c <= 0 ? uint32_t(0) - uint32_t(c) : uint32_t(c) - 1;
-    uint32_t k = 0;
-    while (c1) {
-        c1 >>= 1;
-        ++k;
-    }
+    // k is the bit length of c1: counted, not found by a shift loop (whose exit is data).
+    const uint32_t c1 = c <= 0 ? uint32_t(0) - uint32_t(c) : uint32_t(c) - 1;
+    const uint32_t k = c1 ? 32u - uint32_t(__builtin_clz(c1)) : 0u;
     m_k = k;
     enc.encodeSymbol(kModel, k);
     if (k == 0) {
@@ -133,7 +130,7 @@ inline void IntegerCompressor::writeCorrector(ArithmeticEncoder& enc, int32_t c,
     }
 }
 
-inline int32_t IntegerCompressor::readCorrector(ArithmeticDecoder& dec, SymbolModel& kModel) {
+FENESTRA_LAZ_HOT int32_t IntegerCompressor::readCorrector(ArithmeticDecoder& dec, SymbolModel& kModel) {
     const uint32_t k = dec.decodeSymbol(kModel);
     m_k = k;
     if (k == 0) return int32_t(dec.decodeBit(m_corrector0));
