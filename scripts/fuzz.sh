@@ -34,47 +34,70 @@ export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:symbolize=1
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 log="$build/fuzz-logs"
 mkdir -p "$log"
-failed=0
-summary=()
-for t in $targets; do
-  bin="$build/fuzz/fuzz_$t"
+# One target: replay its regressions, then fuzz it. Writes its summary line to $log/$t.summary and
+# returns non-zero on a finding. Targets run $jobs at a time (each libFuzzer process is one thread).
+fuzz_one() {
+  local t="$1"
+  local bin="$build/fuzz/fuzz_$t"
   if [[ ! -x "$bin" ]]; then
-    [[ -f "$root/fuzz/fuzz_$t.cpp" ]] && { echo "fuzz: $bin was not built"; failed=1; }
-    continue
+    if [[ -f "$root/fuzz/fuzz_$t.cpp" ]]; then
+      echo "fuzz: $bin was not built"
+      printf '%-10s %10s %8s %8s  %s\n' "$t" - - - "NOT BUILT" >"$log/$t.summary"
+      return 1
+    fi
+    : >"$log/$t.summary"
+    return 0
   fi
-  artifacts="$build/fuzz-artifacts/$t/"
-  corpus="$build/fuzz-corpus/$t"
+  local artifacts="$build/fuzz-artifacts/$t/"
+  local corpus="$build/fuzz-corpus/$t"
   mkdir -p "$artifacts" "$corpus"
-  status=ok
+  local status=ok
   # 1. Every input that once failed must now pass (each runs once).
-  regressions=("$root/fuzz/regression/$t"/*)
+  local regressions=("$root/fuzz/regression/$t"/*)
   if [[ -e "${regressions[0]}" ]]; then
     if ! "$bin" -timeout=20 -rss_limit_mb=2048 -malloc_limit_mb=1024 "${regressions[@]}" >"$log/$t.regression.log" 2>&1; then
       status="REGRESSION"
-      failed=1
     fi
   fi
   # 2. Fuzz. -timeout: one input running 10 s is a hang; -malloc_limit_mb: a reader that believes
   # a header's count and allocates a GiB is a finding, not a slow test.
-  budget=(-max_total_time="$seconds")
+  local budget=(-max_total_time="$seconds")
   [[ -n "${FENESTRA_FUZZ_RUNS:-}" ]] && budget=(-runs="$FENESTRA_FUZZ_RUNS" -seed=1)
-  if "$bin" "${budget[@]}" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=1024 -print_final_stats=1 \
+  if ! "$bin" "${budget[@]}" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=1024 -print_final_stats=1 \
       -artifact_prefix="$artifacts" "$corpus" "$root/fuzz/corpus/$t" >"$log/$t.log" 2>&1; then
-    :
-  else
     status="FINDING"
-    failed=1
   fi
+  local execs cov ft
   execs="$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log/$t.log" | grep -o '[0-9]*$' | tail -1 || true)"
   cov="$(grep -o 'cov: [0-9]*' "$log/$t.log" | tail -1 | grep -o '[0-9]*' || true)"
   ft="$(grep -o 'ft: [0-9]*' "$log/$t.log" | tail -1 | grep -o '[0-9]*' || true)"
-  summary+=("$(printf '%-10s %10s %8s %8s  %s' "$t" "${execs:-?}" "${cov:-?}" "${ft:-?}" "$status")")
+  printf '%-10s %10s %8s %8s  %s\n' "$t" "${execs:-?}" "${cov:-?}" "${ft:-?}" "$status" >"$log/$t.summary"
   if [[ "$status" != ok ]]; then
-    echo "---- fuzz_$t: $status (log $log/$t.log, inputs in $artifacts)"
-    grep -m1 -A25 -E 'ERROR: (AddressSanitizer|LeakSanitizer|libFuzzer)|runtime error|==ERROR|deadly signal|uncaught exception|terminate called' \
-      "$log/$t.log" "$log/$t.regression.log" 2>/dev/null | head -40 || true
+    { echo "---- fuzz_$t: $status (log $log/$t.log, inputs in $artifacts)"
+      grep -m1 -A25 -E 'ERROR: (AddressSanitizer|LeakSanitizer|libFuzzer)|runtime error|==ERROR|deadly signal|uncaught exception|terminate called' \
+        "$log/$t.log" "$log/$t.regression.log" 2>/dev/null | head -40 || true; } >"$log/$t.report"
+    return 1
+  fi
+}
+
+failed=0
+running=0
+for t in $targets; do
+  rm -f "$log/$t.summary" "$log/$t.report"
+  fuzz_one "$t" &
+  running=$((running + 1))
+  if (( running >= jobs )); then
+    wait -n || failed=1
+    running=$((running - 1))
   fi
 done
+while (( running > 0 )); do
+  wait -n || failed=1
+  running=$((running - 1))
+done
+for t in $targets; do
+  if [[ -f "$log/$t.report" ]]; then cat "$log/$t.report"; fi
+done
 printf '%-10s %10s %8s %8s  %s\n' target executions edges features result
-printf '%s\n' "${summary[@]}"
+for t in $targets; do cat "$log/$t.summary" 2>/dev/null || true; done
 exit "$failed"
