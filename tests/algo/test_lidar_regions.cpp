@@ -170,7 +170,8 @@ TEST(EnhanceEvidence, TallGroundFloorUnderTreesPlacesExactlyTheTrueWindows) {
 // The bundled sample (assets/scans, what scripts/run.sh enhances with the sample's two templates):
 // before issue 11, 19 placements for its 29 windows and 1 door, 18 right. The tree crowns and stacked
 // balconies hide two window columns on every floor, the car and crowns three shop windows: the rows imply
-// them. The door has no template and gets none; one shop window behind the car stays unplaced.
+// them. The door has no template and gets none. The shop window behind the car was left unplaced until a
+// tile counted as occluded only relative to the confident floor's, which the car hides too (27 of 29).
 TEST(EnhanceEvidence, BundledSampleRowsImplyTheHiddenWindowsAndNothingElse) {
     const std::string src = FENESTRA_SOURCE_DIR;
     const PointCloud cloud = readPointCloud(src + "/assets/scans/scan.ply");
@@ -185,6 +186,41 @@ TEST(EnhanceEvidence, BundledSampleRowsImplyTheHiddenWindowsAndNothingElse) {
     const Score sc = score(r.placements[0], ts, windows);
     std::printf("[ evidence ] bundled sample: %zu placements (%d replicated), %d of 29 windows right, %d off\n", r.placements[0].size(), sc.replicated,
                 sc.right, sc.off);
-    EXPECT_GE(sc.right, 27);
+    EXPECT_EQ(sc.right, 29);
     EXPECT_EQ(sc.off, 0) << "no phantom, no wrong template";
+}
+
+// The same street with 40 % of the wall hidden: two crowns hide three window columns each on every floor,
+// up to the wall's top. The column lines come from the pitch of the seen columns (a blank ground floor lends
+// none, a shadow's margin counts as unseen), every row implies its hidden windows, and a hidden column that
+// reaches the top is wall, not sky, where the row was scanned on both sides. Before: 1 of 9 column lines,
+// 20 placements, 15 right. The one phantom left is a trunk's shadow in the blank ground floor, which takes
+// the small template.
+TEST(EnhanceEvidence, TallGroundFloorUnderDenseTreesKeepsEveryColumn) {
+    const synth::SynthOutput sc = scanOf(synth::tallGroundFloorBuilding(), synth::OccluderPreset::Paper, 0.4, 200000, 7);
+    const nlohmann::json truth = nlohmann::json::parse(sc.truthJson);
+    const std::vector<CodedPlanarMesh> ts{rectangleTemplate("window", 1.3, 1.8, {kRecess}), rectangleTemplate("small", 0.9, 1.1, {kRecess}),
+                                          rectangleTemplate("wide", 2.4, 1.8, {kRecess})};
+    const EnhanceResult r = runEnhance(sc.scan.cloud, sc.coarse, ts, EnhanceParams{});
+    ASSERT_GE(r.split.walls.size(), 1u);
+    const WallResult& w = r.split.walls[0];
+    const std::vector<Opening2D> windows = truthBoxes(truth, 0, "windows", w.wall.frame, sc.scan.cloud.origin);
+    ASSERT_EQ(windows.size(), 50u);
+    const auto& tw = truth["walls"][0];
+    const glm::dvec3 o = v3(tw["origin"]), u = v3(tw["u"]);
+    std::vector<double> tc;
+    for (double l : tw["columnLines"]) tc.push_back(glm::dot(o + l * u - (sc.scan.cloud.origin + w.wall.frame.origin), w.wall.frame.u));
+    int matchedColumns = 0;
+    const double rc = matchedLineRmsd(w.grid.columnLines, tc, matchedColumns);
+    const Score s = score(r.placements[0], ts, windows);
+    std::printf("[ evidence ] 40 %% hidden: %zu column lines (%d of %zu matched, RMSD %.3f m), %d of 50 windows alone, %zu placements (%d replicated): "
+                "%d right, %d off\n",
+                w.grid.columnLines.size(), matchedColumns, tc.size(), rc, elementsAloneInTiles(w.grid, windows), r.placements[0].size(), s.replicated,
+                s.right, s.off);
+    EXPECT_EQ(w.grid.columnLines.size(), 9u);
+    EXPECT_EQ(matchedColumns, 9);
+    EXPECT_LE(rc, 0.05);
+    EXPECT_EQ(elementsAloneInTiles(w.grid, windows), 50);
+    EXPECT_EQ(s.right, 50);
+    EXPECT_LE(s.off, 1);
 }

@@ -815,8 +815,17 @@ static void splitRegion(const std::vector<glm::dvec2>& points, double width, dou
                 // A shadow with no wall scanned in the tile's upper quarter or anywhere above it may be sky
                 // (beside a gable, above a set-back, a crown over the wall's top): no evidence of wall there.
                 const double yq = f.bottom + 0.75 * (f.top - f.bottom);
-                const bool wallAbove = std::any_of(points.begin(), points.end(), [&](const glm::dvec2& q) { return q.y >= yq && q.x >= ex[j] && q.x < ex[j + 1]; });
-                occluded[j] = noPoints || (wallAbove && mine < p.replicateBelow * (i == g.confidentFloor ? 1.0 : ref));
+                // Nor is it sky where wall was scanned in the band's upper quarter on both sides of the tile: a
+                // crown hiding whole columns up to the wall's top (tall-ground at 40 %: 10 of 50 windows were
+                // left out). Beside a gable or above a hidden step one side is sky.
+                auto scannedAt = [&](double x0, double x1, double y0, double y1) {
+                    return std::any_of(points.begin(), points.end(), [&](const glm::dvec2& q) { return q.y >= y0 && q.y < y1 && q.x >= x0 && q.x < x1; });
+                };
+                const bool wallAbove = scannedAt(ex[j], ex[j + 1], yq, std::numeric_limits<double>::max()) ||
+                                       (scannedAt(-1.0, ex[j], yq, f.top) && scannedAt(ex[j + 1], width + 1.0, yq, f.top));
+                // Relative to the confident floor's tile, unless that is occluded itself (a crown over every
+                // floor of the column): then, as for the confident floor, to a fully scanned tile.
+                occluded[j] = noPoints || (wallAbove && mine < p.replicateBelow * (i == g.confidentFloor || ref < p.replicateBelow ? 1.0 : ref));
                 const Opening2D* o = openingIn(before[i], j);
                 if (!o || occluded[j]) continue;
                 // Window-like: about the size (±35 %) of one of the confident floor's openings.
