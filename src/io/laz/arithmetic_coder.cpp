@@ -152,6 +152,7 @@ void ArithmeticEncoder::done() {
     if (m_out.size() < m_size + zeros) m_out.resize(m_size + zeros);
     std::memset(m_out.data() + m_size, 0, zeros);
     m_out.resize(m_size + zeros);
+    rebind();
     m_size += zeros;
 }
 

@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <cstring>
 #include <memory>
+#include <utility>
 #include <vector>
 
 namespace fenestra::laz {
@@ -209,6 +210,21 @@ private:
 class ArithmeticEncoder {
 public:
     ArithmeticEncoder() { restart(); }
+    // Copies and moves point m_buf at their own buffer.
+    ArithmeticEncoder(const ArithmeticEncoder& o) : m_out(o.m_out), m_size(o.m_size), m_base(o.m_base), m_length(o.m_length) { rebind(); }
+    ArithmeticEncoder(ArithmeticEncoder&& o) noexcept : m_out(std::move(o.m_out)), m_size(o.m_size), m_base(o.m_base), m_length(o.m_length) {
+        rebind();
+        o.rebind();
+    }
+    ArithmeticEncoder& operator=(ArithmeticEncoder o) noexcept {
+        m_out.swap(o.m_out);
+        m_size = o.m_size;
+        m_base = o.m_base;
+        m_length = o.m_length;
+        rebind();
+        return *this;
+    }
+    ~ArithmeticEncoder() = default;
     /// Empties the output and resets the interval (start of a new chunk/layer).
     void restart() {
         m_size = 0;
@@ -233,7 +249,7 @@ public:
 
     FENESTRA_LAZ_HOT void encodeSymbol(SymbolModel& m, uint32_t sym);
 
-    void writeBits(uint32_t bits, uint32_t value) {
+    FENESTRA_LAZ_HOT void writeBits(uint32_t bits, uint32_t value) {
         if (bits > 19) {
             writeShort(value & 0xFFFFu);
             value >>= 16;
@@ -277,10 +293,10 @@ private:
         // A carry out of base adds one to the bytes already written: 0xFF bytes become 0 and
         // carry on to the previous byte.
         for (size_t i = m_size; i-- > 0;) {
-            if (m_out[i] == 0xFF) {
-                m_out[i] = 0;
+            if (m_buf[i] == 0xFF) {
+                m_buf[i] = 0;
             } else {
-                ++m_out[i];
+                ++m_buf[i];
                 return;
             }
         }
@@ -289,18 +305,32 @@ private:
     // a branch on whether it needs any (a coin flip per symbol). The 4-byte store may write past
     // the bytes kept; the buffer always has room for it.
     FENESTRA_LAZ_HOT void normalize() {
-        if (m_out.size() - m_size < 4) [[unlikely]]
-            m_out.resize(m_out.size() < 1024 ? 4096 : 2 * m_out.size());
+        if (m_cap - m_size < 4) [[unlikely]]
+            grow();
         const uint32_t n = uint32_t(__builtin_clz(m_length | 1u)) >> 3;  // bytes until length >= 2^24
         const uint32_t top = __builtin_bswap32(m_base);
-        std::memcpy(m_out.data() + m_size, &top, 4);
+        std::memcpy(m_buf + m_size, &top, 4);
         m_size += n;
         m_base = uint32_t(uint64_t(m_base) << (8 * n));
         m_length <<= 8 * n;
     }
     void renormalize() { normalize(); }  // only called when length < 2^24: emits 1..3 bytes
 
+    void rebind() {
+        m_buf = m_out.data();
+        m_cap = m_out.size();
+    }
+    // Room for the 4-byte store of normalize() (the cold path).
+    void grow() {
+        m_out.resize(m_out.size() < 1024 ? 4096 : 2 * m_out.size());
+        rebind();
+    }
+
     std::vector<uint8_t> m_out;  // m_size bytes coded, the rest scratch (trimmed by done())
+    // m_out's data and size beside the coder state: the per-symbol path then needs no load of the
+    // vector's pointers (reloaded after every byte store otherwise, as a byte store may alias them).
+    uint8_t* m_buf = nullptr;
+    std::size_t m_cap = 0;
     std::size_t m_size = 0;
     uint32_t m_base = 0, m_length = kAcMaxLength;
 };
