@@ -29,12 +29,13 @@ inline std::string shellQuote(const std::string& s) {
 }
 
 /// ajv on a CityJSON file (the single-file 2.0.2 schema). `seqFeature`: validate against the
-/// CityJSONFeature schema instead (one line of a CityJSONSeq, written to its own file).
+/// CityJSONFeature schema instead (one line of a CityJSONSeq, written to its own file). Through
+/// tests/oracles/cityjson_validate.js: ajv-cli's own compiled validator for the schema, compiled
+/// once per machine (`modules` is the oracles' node_modules, where the compiled code is kept).
 inline OracleResult ajvCityJson(const std::filesystem::path& modules, const std::string& file, bool seqFeature = false) {
     const auto schema = schemaDir() / "cityjson-2.0" / (seqFeature ? "cityjsonfeature.min.schema.json" : "cityjson.min.schema.json");
-    return runOracle("node " + shellQuote((modules / "ajv-cli" / "dist" / "index.js").string()) +
-                     " validate --spec=draft7 --strict=false -c " + shellQuote((modules / "ajv-formats").string()) + " -s " +
-                     shellQuote(schema.string()) + " -d " + shellQuote(file));
+    return runOracle("node " + shellQuote((modules.parent_path() / "cityjson_validate.js").string()) + " " + shellQuote(schema.string()) +
+                     " " + shellQuote(file));
 }
 
 inline OracleResult xmllintCityGml(const std::string& file) {
