@@ -13,7 +13,12 @@
 //   ./bench/bench_autosplit_cmp [--data DIR] [--only paper|improved|grid] [--tune] [key=value ...]
 // --tune scores CMP 1-60 only (what the parameters were chosen on).
 // key=value overrides GridSplitParams for research (lambda, kpen, maxk, smooth, snap, border,
-// lattice, mirror, exp, k). Prints one row per method and split, and the median inside time per call.
+// lattice, mirror, clip, clipv, cmask, mdil, cw, finer, finerv, exp, k; see the parser). Prints one
+// row per method and split, and the median inside time per call. Research aids (grid, 1-60 only
+// where they show images): --draw DIR writes each image with its window boxes (green) and the
+// grid lines (red); CMP_EVAL_VERBOSE=1 prints per image the matches, lines and truth;
+// CMP_EVAL_ORACLE=1 adds the F1 of the best ranked alternative per image (an upper bound of any
+// per-image choice); CMP_EVAL_ALTS=1 prints every alternative of every 1-60 image with its matches.
 
 #include "algo/photo/auto_split.h"
 #include "algo/photo/window_grid.h"
@@ -46,6 +51,7 @@ int main(int argc, char** argv) {
     std::string only;
     bool tuneOnly = false;
     std::string imagePath;  // research: print the grid alternatives of one image and stop  // research: score 1-60 only (never look at the held-out half while tuning)
+    std::string drawDir;  // research: write each scored 1-60 image with its window boxes (green) and the grid lines (red) here
     GridSplitParams gp = defaultAutoSplitParams(AutoSplitMode::Grid).grid;
     int kForced = 0;
     for (int i = 1; i < argc; ++i) {
@@ -54,6 +60,7 @@ int main(int argc, char** argv) {
         if (a == "--only" && i + 1 < argc) { only = argv[++i]; continue; }
         if (a == "--tune") { tuneOnly = true; continue; }
         if (a == "--image" && i + 1 < argc) { imagePath = argv[++i]; continue; }
+        if (a == "--draw" && i + 1 < argc) { drawDir = argv[++i]; continue; }
         const auto eq = a.find('=');
         if (eq == std::string::npos) { std::fprintf(stderr, "unknown argument %s\n", a.c_str()); return 2; }
         const std::string key = a.substr(0, eq);
@@ -82,6 +89,12 @@ int main(int argc, char** argv) {
         else if (key == "dark") gp.darkWeight = v;
         else if (key == "cmask") gp.crossMask = v != 0;
         else if (key == "minmask") gp.minMask = v;
+        else if (key == "mdil") gp.maskDilation = v;
+        else if (key == "clip") gp.clip = v;
+        else if (key == "clipv") gp.clipV = v;
+        else if (key == "cw") gp.contrastWeight = v;
+        else if (key == "finer") gp.finerLines = v;
+        else if (key == "finerv") gp.finerLinesV = v;
         else if (key == "addthr") gp.addThreshold = v;
         else if (key == "eblur") gp.edgeBlur = v;
         else if (key == "border") gp.borderFraction = v;
@@ -163,12 +176,31 @@ int main(int argc, char** argv) {
     std::printf("%-36s %-8s %6s %6s %6s   %6s %6s %6s   %8s\n", "method", "images", "P h", "R h", "F1 h", "P v", "R v", "F1 v",
                 "ms med");
     for (const Config& c : configs) {
-        Counts cnt[2][2];  // [half][axis]
+        Counts cnt[2][2];     // [half][axis]
+        Counts oracle[2][2];  // research: the best of the alternatives per image (an upper bound of a per-image choice)
         std::vector<double> ms;
         for (const Sample& s : samples) {
             if (tuneOnly && s.id > 60) continue;
             const int half = s.id <= 60 ? 0 : 1;
             const PixelRect whole{0, 0, s.image.width, s.image.height};
+            ImageRgb8 drawn;
+            const bool draw = !drawDir.empty() && s.id <= 60 && c.params.mode == AutoSplitMode::Grid;
+            if (draw) {
+                drawn = s.image;
+                auto put = [&](int x, int y, int r, int g, int b) {
+                    if (x < 0 || y < 0 || x >= drawn.width || y >= drawn.height) return;
+                    std::uint8_t* px = drawn.at(x, y);
+                    px[0] = static_cast<std::uint8_t>(r), px[1] = static_cast<std::uint8_t>(g), px[2] = static_cast<std::uint8_t>(b);
+                };
+                char xml[64];
+                std::snprintf(xml, sizeof xml, "/cmp_b%04d.xml", s.id);
+                for (const Box& b : windowBoxes(data + xml)) {
+                    const int x0 = static_cast<int>(b.c0 * s.image.width), x1 = static_cast<int>(b.c1 * s.image.width);
+                    const int y0 = static_cast<int>(b.r0 * s.image.height), y1 = static_cast<int>(b.r1 * s.image.height);
+                    for (int x = x0; x <= x1; ++x) put(x, y0, 0, 255, 0), put(x, y1, 0, 255, 0);
+                    for (int y = y0; y <= y1; ++y) put(x0, y, 0, 255, 0), put(x1, y, 0, 255, 0);
+                }
+            }
             for (int axis = 0; axis < 2; ++axis) {
                 const SplitDirection dir = axis == 0 ? SplitDirection::Horizontal : SplitDirection::Vertical;
                 const auto t0 = std::chrono::steady_clock::now();
@@ -178,6 +210,31 @@ int main(int argc, char** argv) {
                 const double ext = axis == 0 ? s.image.height : s.image.width;
                 Counts& k = cnt[half][axis];
                 score(k, r.regions[0].splits, truth, ext);
+                {
+                    const std::vector<int>* best = &r.regions[0].splits;
+                    double bestF = -1.0;
+                    for (const SplitAlternative& alt : r.alternatives) {
+                        const int tp = matchCount(alt.regions[0].splits, truth, g_tol * ext);
+                        const double f = 2.0 * tp / std::max<double>(1.0, static_cast<double>(alt.regions[0].splits.size() + truth.size()));
+                        if (f > bestF) bestF = f, best = &alt.regions[0].splits;
+                    }
+                    score(oracle[half][axis], *best, truth, ext);
+                    if (std::getenv("CMP_EVAL_ALTS") && half == 0)
+                        for (const SplitAlternative& alt : r.alternatives) {
+                            std::printf("ALT %03d %c %d %d %d %.3f %d |", s.id, axis == 0 ? 'h' : 'v', matchCount(alt.regions[0].splits, truth, g_tol * ext),
+                                        static_cast<int>(alt.regions[0].splits.size()), static_cast<int>(truth.size()), alt.score, alt.k);
+                            for (int v : alt.regions[0].splits) std::printf(" %d", v);
+                            std::printf(" |");
+                            for (int v : alt.regions[0].segmentLabels) std::printf(" %d", v);
+                            std::printf(" | %d %s\n", static_cast<int>(ext), alt.description.c_str());
+                        }
+                }
+                if (draw)
+                    for (int v : r.regions[0].splits)
+                        for (int t = 0; t < (axis == 0 ? drawn.width : drawn.height); t += (t % 8 < 5 ? 1 : 4)) {
+                            std::uint8_t* px = axis == 0 ? drawn.at(t, std::clamp(v, 0, drawn.height - 1)) : drawn.at(std::clamp(v, 0, drawn.width - 1), t);
+                            px[0] = 255, px[1] = 0, px[2] = 0;
+                        }
                 if (std::getenv("CMP_EVAL_VERBOSE")) {
                     std::printf("  %03d %c tp %d pred %zu truth %zu  pred:", s.id, axis == 0 ? 'h' : 'v', matchCount(r.regions[0].splits, truth, g_tol * ext),
                                 r.regions[0].splits.size(), truth.size());
@@ -187,6 +244,11 @@ int main(int argc, char** argv) {
                     std::printf("\n");
                 }
             }
+            if (draw) {
+                char out[64];
+                std::snprintf(out, sizeof out, "/%03d.png", s.id);
+                saveImage(drawDir + out, drawn);
+            }
         }
         std::sort(ms.begin(), ms.end());
         for (int half = 0; half < (tuneOnly ? 1 : 2); ++half) {
@@ -195,6 +257,9 @@ int main(int argc, char** argv) {
             std::printf("%-36s %-8s %6.3f %6.3f %6.3f   %6.3f %6.3f %6.3f   %8.2f\n", c.name.c_str(), half == 0 ? "1-60" : "61-120",
                         pr(cnt[half][0]), rc(cnt[half][0]), cnt[half][0].f1(), pr(cnt[half][1]), rc(cnt[half][1]), cnt[half][1].f1(),
                         ms[ms.size() / 2]);
+            if (std::getenv("CMP_EVAL_ORACLE"))
+                std::printf("%-36s %-8s %6.3f %6.3f %6.3f   %6.3f %6.3f %6.3f\n", "  best alternative per image", half == 0 ? "1-60" : "61-120",
+                            pr(oracle[half][0]), rc(oracle[half][0]), oracle[half][0].f1(), pr(oracle[half][1]), rc(oracle[half][1]), oracle[half][1].f1());
         }
     }
     return 0;
