@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdlib>
+#include <memory>
 #include <numeric>
 
 namespace fenestra {
@@ -17,6 +19,7 @@ struct Chain {
     int L = 0;
     std::vector<double> band;   // per unit: mean |d/dt| of the grey image blurred across the units
     std::vector<double> dark;   // per unit: minus the mean grey value (windows are mostly darker than the wall)
+    std::vector<double> contrast;  // per unit (rows only): |mean grey inside the mask - outside|; 0 without a mask
     std::vector<double> edge;   // per boundary b (between unit b-1 and b; edge[0] = 0): mean |grey(b) - grey(b-1)| blurred along the units
 };
 
@@ -104,6 +107,7 @@ Chain regionProfiles(const ImageRgb8& image, const PixelRect& r, bool horizontal
     c.band.assign(static_cast<std::size_t>(c.n), 0.0);
     c.edge.assign(static_cast<std::size_t>(c.n), 0.0);
     c.dark.assign(static_cast<std::size_t>(c.n), 0.0);
+    c.contrast.assign(static_cast<std::size_t>(c.n), 0.0);
     const int rb = static_cast<int>(std::lround(p.bandBlur * c.n));
     const int re = static_cast<int>(std::lround(p.edgeBlur * c.L));
     std::vector<float> cur(static_cast<std::size_t>(W)), prev(static_cast<std::size_t>(W));
@@ -120,8 +124,12 @@ Chain regionProfiles(const ImageRgb8& image, const PixelRect& r, bool horizontal
         for (int y = 0; y < H; ++y) {
             g.row(y, src.data());
             blurRow(src.data(), cur.data(), W, re);
-            double e = 0.0, d = 0.0;
+            double e = 0.0, d = 0.0, all = 0.0;
             for (int x = 0; x < W; ++x) d += w[static_cast<std::size_t>(x)] * src[x];
+            if (mask && wSum > 0 && wSum < W) {
+                for (int x = 0; x < W; ++x) all += src[x];
+                c.contrast[static_cast<std::size_t>(y)] = std::abs(d / wSum - (all - d) / (W - wSum));
+            }
             if (y > 0 && needEdge)
                 for (int x = 0; x < W; ++x) e += w[static_cast<std::size_t>(x)] * std::abs(cur[static_cast<std::size_t>(x)] - prev[static_cast<std::size_t>(x)]);
             c.edge[static_cast<std::size_t>(y)] = e * inv;
@@ -364,6 +372,14 @@ struct Line {
     int type;  // +1: the band value rises (wall -> window), -1: it falls
 };
 
+// The median edge strength at the lines (not empty): the scale every "supported by an edge" test uses.
+double medianEdgeAt(const std::vector<Line>& lines, const std::vector<double>& edge) {
+    std::vector<double> e;
+    for (const Line& l : lines) e.push_back(edge[static_cast<std::size_t>(l.pos)]);
+    std::nth_element(e.begin(), e.begin() + static_cast<long>(e.size() / 2), e.end());
+    return e[e.size() / 2];
+}
+
 double circularDistance(double a, double b, double period) {
     double d = std::fmod(std::abs(a - b), period);
     return std::min(d, period - d);
@@ -407,10 +423,7 @@ std::vector<Line> latticeLines(std::vector<Line> lines, const std::vector<double
         if (!p.latticeDrop || ph < 0 || circularDistance(l.pos, ph, pitch) <= tol) kept.push_back(l);
     }
     if (!p.latticeAdd || kept.empty()) return kept.empty() ? lines : kept;
-    std::vector<double> support;
-    for (const Line& l : kept) support.push_back(edge[static_cast<std::size_t>(l.pos)]);
-    std::nth_element(support.begin(), support.begin() + static_cast<long>(support.size() / 2), support.end());
-    const double need = p.addThreshold * support[support.size() / 2];
+    const double need = p.addThreshold * medianEdgeAt(kept, edge);
     const int lo = kept.front().pos - pitch, hi = kept.back().pos + pitch;
     std::vector<Line> added = kept;
     for (int t = 0; t < 2; ++t) {
@@ -464,10 +477,7 @@ std::pair<double, double> mirrorAxis(const double* z, int n) {
 std::vector<Line> mirrorLines(std::vector<Line> lines, const std::vector<double>& edge, int n, double axis, int tol, int border,
                               double addThreshold) {
     if (lines.size() < 2) return lines;
-    std::vector<double> support;
-    for (const Line& l : lines) support.push_back(edge[static_cast<std::size_t>(l.pos)]);
-    std::nth_element(support.begin(), support.begin() + static_cast<long>(support.size() / 2), support.end());
-    const double need = addThreshold * support[support.size() / 2];
+    const double need = addThreshold * medianEdgeAt(lines, edge);
     std::vector<Line> out = lines;
     for (const Line& l : lines) {
         const int q = static_cast<int>(std::lround(2.0 * axis - l.pos));
@@ -493,6 +503,9 @@ GridSplitParams forAxis(const GridSplitParams& p, bool horizontal) {
         q.maxK = p.maxKV;
         q.lattice = p.latticeV;
         q.crossMask = p.crossMaskV;
+        q.clip = p.clipV;
+        q.contrastWeight = 0.0;  // the column profiles have no contrast term
+        q.finerLines = p.finerLinesV;
     }
     return q;
 }
@@ -507,7 +520,7 @@ struct Profiles {
 Profiles bandProfiles(const ImageRgb8& image, std::span<const PixelRect> regions, bool horizontal, const GridSplitParams& p,
                       const std::vector<std::vector<char>>& masks, bool needEdge = true) {
     Profiles pr;
-    std::vector<double> dark;
+    std::vector<double> dark, contrast;
     for (std::size_t i = 0; i < regions.size(); ++i) {
         Chain c = regionProfiles(image, regions[i], horizontal, p, masks.empty() ? nullptr : &masks[i], needEdge);
         const int radius = std::max(0, static_cast<int>(std::lround(p.smoothFraction * c.n)));
@@ -515,6 +528,8 @@ Profiles bandProfiles(const ImageRgb8& image, std::span<const PixelRect> regions
         pr.z.insert(pr.z.end(), b.begin(), b.end());
         const std::vector<double> d = boxSmooth(c.dark, radius);
         dark.insert(dark.end(), d.begin(), d.end());
+        const std::vector<double> ct = boxSmooth(c.contrast, radius);
+        contrast.insert(contrast.end(), ct.begin(), ct.end());
         pr.lengths.push_back(c.n);
         pr.chains.push_back(std::move(c));
     }
@@ -531,7 +546,7 @@ Profiles bandProfiles(const ImageRgb8& image, std::span<const PixelRect> regions
         std::size_t off = 0;
         for (int len : pr.lengths) {
             const int r = std::max(1, static_cast<int>(std::lround(p.detrend * len)));
-            for (std::vector<double>* v : {&pr.z, &dark}) {
+            for (std::vector<double>* v : {&pr.z, &dark, &contrast}) {
                 std::vector<double> part(v->begin() + static_cast<long>(off), v->begin() + static_cast<long>(off) + len);
                 const std::vector<double> trend = boxSmooth(part, r);
                 for (int u = 0; u < len; ++u) (*v)[off + static_cast<std::size_t>(u)] -= trend[static_cast<std::size_t>(u)];
@@ -543,6 +558,30 @@ Profiles bandProfiles(const ImageRgb8& image, std::span<const PixelRect> regions
         standardise(pr.z);
         standardise(dark);
         for (std::size_t i = 0; i < n; ++i) pr.z[i] += p.darkWeight * dark[i];
+    }
+    if (p.contrastWeight > 0.0) {
+        // 2-D consistency: in a window row the window columns differ from the piers beside them,
+        // in a wall band, a shop band or the sky they do not (zero without a usable mask).
+        double q = 0.0;
+        for (double x : contrast) q += x * x;
+        if (q > 1e-9) {
+            standardise(pr.z);
+            standardise(contrast);
+            for (std::size_t i = 0; i < n; ++i) pr.z[i] += p.contrastWeight * contrast[i];
+        }
+    }
+    if (p.clip > 0.0) {
+        // Robust scale (median, MAD) and clip: a shop band, a cornice or the sky are a few rows of
+        // extreme band values that would otherwise take a level of their own and leave the window
+        // rows to share one. Standardised again below: the Potts weights are in profile variances.
+        standardise(pr.z);
+        std::vector<double> s = pr.z;
+        std::nth_element(s.begin(), s.begin() + static_cast<long>(n / 2), s.end());
+        const double med = s[n / 2];
+        for (double& x : s) x = std::abs(x - med);
+        std::nth_element(s.begin(), s.begin() + static_cast<long>(n / 2), s.end());
+        const double mad = s[n / 2] > 1e-12 ? 1.4826 * s[n / 2] : 1.0;
+        for (double& x : pr.z) x = std::clamp((x - med) / mad, -p.clip, p.clip);
     }
     const double mean = std::accumulate(pr.z.begin(), pr.z.end(), 0.0) / static_cast<double>(n);
     double var = 0.0;
@@ -570,6 +609,15 @@ std::vector<std::vector<char>> windowMasks(const ImageRgb8& image, std::span<con
         int on = 0;
         for (int u = 0; u < len; ++u) on += m[static_cast<std::size_t>(u)] = f.labels[off + static_cast<std::size_t>(u)] == high;
         if (on < p.minMask * len || on > (1.0 - p.minMask) * len) std::fill(m.begin(), m.end(), 1);
+        if (const int grow = static_cast<int>(std::lround(p.maskDilation * len)); grow > 0) {
+            // Widen each band so the window sides themselves (the frame edges at the band's border)
+            // are read too: without it a framed window's band profile is empty inside the mask.
+            std::vector<char> wide(m.size(), 0);
+            for (int u = 0; u < len; ++u)
+                if (m[static_cast<std::size_t>(u)])
+                    std::fill(wide.begin() + std::max(0, u - grow), wide.begin() + std::min(len, u + grow + 1), 1);
+            m = std::move(wide);
+        }
         masks.push_back(std::move(m));
         off += static_cast<std::size_t>(len);
     }
@@ -604,10 +652,20 @@ std::vector<GridCandidate> gridSplit(const ImageRgb8& image, std::span<const Pix
         }
     }
     const bool usable = pitch.lag > 0 && pitch.strength >= p.minPeriodicity;
+    // Every candidate's lines per chain, with the level fit they came from (labels are read last).
+    struct Built {
+        GridCandidate cand;
+        bool lattice = false;
+        std::shared_ptr<const LevelFit> fit;
+        std::vector<int> rank;
+        std::vector<std::vector<Line>> lines;  // per chain, chain coordinates
+    };
+    std::vector<Built> built;
     for (int k = kLo; k <= kHi; ++k) {
         if (static_cast<std::size_t>(k) > n) break;
-        LevelFit f = fitLevels(z, lengths, k, lambda);
-        if (p.minSegment > 0.0) mergeShortSegments(f, z, lengths, p.minSegment);
+        auto fit = std::make_shared<LevelFit>(fitLevels(z, lengths, k, lambda));
+        if (p.minSegment > 0.0) mergeShortSegments(*fit, z, lengths, p.minSegment);
+        const LevelFit& f = *fit;
         for (int variant = usable ? 0 : 1; variant < 2; ++variant) {
         const bool lattice = variant == 0;
         // Labels by level: 0 = the lowest band value (wall), k-1 = the highest.
@@ -617,6 +675,7 @@ std::vector<GridCandidate> gridSplit(const ImageRgb8& image, std::span<const Pix
         std::vector<int> rank(static_cast<std::size_t>(k));
         for (int i = 0; i < k; ++i) rank[static_cast<std::size_t>(order[static_cast<std::size_t>(i)])] = i;
         GridCandidate cand;
+        Built built1;
         cand.k = k;
         // The lattice variant ranks first for the same k (the prior), by a margin below one level.
         cand.score = f.energy + p.kPenalty * (k - 1) * std::log(static_cast<double>(n)) + (lattice ? 0.0 : 0.5 * std::log(static_cast<double>(n)));
@@ -658,10 +717,7 @@ std::vector<GridCandidate> gridSplit(const ImageRgb8& image, std::span<const Pix
             if (p.minEdge > 0.0 && lines.size() >= 2) {
                 // Lines without an edge of their own (a profile level change at a shadow or a
                 // slow trend) go: they must reach minEdge × the median edge of the lines.
-                std::vector<double> e;
-                for (const Line& l : lines) e.push_back(c.edge[static_cast<std::size_t>(l.pos)]);
-                std::nth_element(e.begin(), e.begin() + static_cast<long>(e.size() / 2), e.end());
-                const double need = p.minEdge * e[e.size() / 2];
+                const double need = p.minEdge * medianEdgeAt(lines, c.edge);
                 std::erase_if(lines, [&](const Line& l) { return c.edge[static_cast<std::size_t>(l.pos)] < need; });
             }
             if (lattice) lines = latticeLines(std::move(lines), c.edge, c.n, pitch.lag, p, snapR, border);
@@ -669,6 +725,48 @@ std::vector<GridCandidate> gridSplit(const ImageRgb8& image, std::span<const Pix
                 const auto [axis, r] = symmetry[chainIndex];
                 if (axis >= 0 && r >= p.minSymmetry) lines = mirrorLines(std::move(lines), c.edge, c.n, axis, snapR, border, p.mirrorThreshold);
             }
+            built1.lines.push_back(std::move(lines));
+            i0 += static_cast<std::size_t>(c.n);
+        }
+        built1.cand = std::move(cand);
+        built1.lattice = lattice;
+        built1.fit = fit;
+        built1.rank = rank;
+        built.push_back(std::move(built1));
+        }
+    }
+    if (p.finerLines > 0.0 && p.k == 0) {
+        // A candidate also takes the lines of the next finer fit (k + 1, same prior) that lie at least
+        // minSegment from its own lines and have an edge of finerLines × the median edge of its own:
+        // window columns of two kinds (narrow and wide, paired and single) share a level at k and
+        // get one only at k + 1, where the wall splits too.
+        const std::vector<Built> coarse = built;
+        for (Built& b : built) {
+            const auto finer = std::find_if(coarse.begin(), coarse.end(), [&](const Built& o) { return o.cand.k == b.cand.k + 1 && o.lattice == b.lattice; });
+            if (finer == coarse.end()) continue;
+            for (std::size_t ci = 0; ci < chains.size(); ++ci) {
+                std::vector<Line>& own = b.lines[ci];
+                if (own.empty()) continue;
+                const Chain& c = chains[ci];
+                const double need = p.finerLines * medianEdgeAt(own, c.edge);
+                const int minGap = static_cast<int>(std::ceil(p.minSegment * c.n));
+                std::vector<Line> add;
+                for (const Line& l : finer->lines[ci])
+                    if (c.edge[static_cast<std::size_t>(l.pos)] >= need &&
+                        std::all_of(own.begin(), own.end(), [&](const Line& o) { return std::abs(o.pos - l.pos) >= minGap; }))
+                        add.push_back(l);
+                own.insert(own.end(), add.begin(), add.end());
+                std::sort(own.begin(), own.end(), [](const Line& a, const Line& l2) { return a.pos < l2.pos; });
+            }
+        }
+    }
+    for (Built& b : built) {
+        const LevelFit& f = *b.fit;
+        const int k = b.cand.k;
+        std::size_t i0 = 0;
+        for (std::size_t ci = 0; ci < chains.size(); ++ci) {
+            const Chain& c = chains[ci];
+            const std::vector<Line>& lines = b.lines[ci];
             // Segment labels: the level nearest to the segment's mean band value.
             std::vector<int> img, labs;
             int from = 0;
@@ -680,16 +778,15 @@ std::vector<GridCandidate> gridSplit(const ImageRgb8& image, std::span<const Pix
                 int lab = 0;
                 for (int l = 1; l < k; ++l)
                     if (std::abs(m - f.mu[static_cast<std::size_t>(l)]) < std::abs(m - f.mu[static_cast<std::size_t>(lab)])) lab = l;
-                labs.push_back(rank[static_cast<std::size_t>(lab)]);
+                labs.push_back(b.rank[static_cast<std::size_t>(lab)]);
                 if (li < lines.size()) img.push_back(c.start + lines[li].pos);
                 from = to;
             }
-            cand.splits.push_back(std::move(img));
-            cand.segmentLabels.push_back(std::move(labs));
+            b.cand.splits.push_back(std::move(img));
+            b.cand.segmentLabels.push_back(std::move(labs));
             i0 += static_cast<std::size_t>(c.n);
         }
-        out.push_back(std::move(cand));
-        }
+        out.push_back(std::move(b.cand));
     }
     std::stable_sort(out.begin(), out.end(), [](const GridCandidate& a, const GridCandidate& b) { return a.score < b.score; });
     // An alternative that places exactly the lines of a better one is no alternative: drop it.

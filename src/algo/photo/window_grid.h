@@ -14,6 +14,13 @@
 // edge supports them; a mirror-symmetry prior (dir v) adds the mirror images of lines that have
 // edge support. Vertical lines are the same with rows and columns exchanged.
 //
+// 2-D consistency (rows): the row profiles are read inside the window columns (a two-level fit of
+// the column profile, each band widened a little) and get a term for how much the window columns
+// differ in grey from the piers beside them, which is high in window rows and low in wall, shop
+// and sky bands. The row profile is clipped at a few robust SDs so a shop band or a cornice does
+// not take a level of its own. Columns: a candidate also takes the edge-supported lines of the
+// next finer level fit (window columns of two kinds).
+//
 // Several regions form one meta-image: the levels are fitted on the rows of all regions together
 // (same kind of row = same label everywhere), each region is its own Potts chain, and the pitch is
 // estimated from all regions' profiles together.
@@ -54,8 +61,12 @@ struct GridSplitParams {
     double addThreshold = 1.0;      ///< edge support needed to add a line, × median edge at the kept lines
     double detrend = 0.2;           ///< subtract a box trend of this radius (fraction of the chain) from the profiles; 0 = off
     double darkWeight = 0.2;        ///< weight of the darkness profile (minus mean grey) added to the band profile
-    bool crossMask = false;         ///< read the profiles only inside the window bands of the other direction
+    bool crossMask = true;          ///< read the profiles only inside the window bands of the other direction
     double minMask = 0.2;           ///< ... when those bands cover between this and 1 - this of the region
+    double maskDilation = 0.01;     ///< ... each band widened by this fraction of the other extent on both sides
+    double clip = 1.25;             ///< profile clipped at ± this many robust SDs (median, MAD) before the level fit; 0 = off
+    double contrastWeight = 0.4;    ///< rows only: weight of |grey in the window columns − grey of the piers| (needs crossMask)
+    double finerLines = 0.0;        ///< take the next finer fit's lines with an edge of this × the median line edge (0 = off; auto k only)
     double minSymmetry = 0.5;       ///< mirror prior: correlation of the reflected profile needed
     double mirrorThreshold = 1.0;   ///< mirror prior: edge support to add a mirrored line, × median edge at the lines
     // Vertical lines (window columns) use their own weights: the columns' darkness is a much
@@ -65,6 +76,8 @@ struct GridSplitParams {
     int maxKV = 4;
     bool latticeV = true;
     bool crossMaskV = false;
+    double clipV = 0.0;
+    double finerLinesV = 0.7;
     bool mirror = true;             ///< mirror-symmetry prior (vertical lines only)
     int alternatives = 4;        ///< how many candidates to return at most (>= 1)
     int experiment = 0;          ///< research switch for the CMP evaluation (0 = the shipped method)
