@@ -99,6 +99,11 @@ TEST(KillSafety, StudioKilledDuringAutosaveKeepsTheLastAutosaveAndOffersIt) {
     std::cout << "studio autosave: the recovery file's temporary file lives ~" << writeUs << " us\n";
 
     std::mt19937 rng(15);
+    // The kills aim 0 … `aim` µs after the temporary file appeared. On a loaded machine this process
+    // may wake later than aimed, so most kills land after the write: each kill that came too late
+    // shrinks the range, each one inside grows it back (up to 2 × the measured write), so enough
+    // kills land inside the write whatever the load (3 of 40 did with a fixed range at load 6).
+    double aim = 2.0 * static_cast<double>(writeUs);
     int prev = 0;  // the state the recovery file holds before the next run (-1: none)
     int runs = 0, inside = 0, keptPrevious = 0, wroteNew = 0, absent = 0;
     // Under load a kill may land later in the write than aimed: keep going (bounded) until enough
@@ -112,13 +117,14 @@ TEST(KillSafety, StudioKilledDuringAutosaveKeepsTheLastAutosaveAndOffersIt) {
             prev = 0;
         }
         const int next = prev == 0 ? 1 : 0;
-        const long delay = static_cast<long>(rng() % static_cast<unsigned>(writeUs * 2));
+        const long delay = static_cast<long>(rng() % static_cast<unsigned>(std::max(1.0, aim)));
         const KillResult r = runAndKill(argvFor(next), recovery, delay, 0, dir.file("studio.log"), 60);
         ASSERT_FALSE(r.exitedFirst) << "the studio ended before the kill: " << readFile(dir.file("studio.log"));
         ASSERT_TRUE(r.sawWrite) << "run " << i << ": no autosave within 60 s: " << readFile(dir.file("studio.log"));
         ++runs;
         const bool killedInside = !atomicTempFiles(recovery).empty();
         inside += killedInside;
+        aim = killedInside ? std::min(2.0 * static_cast<double>(writeUs), aim * 1.25) : std::max(1.0, aim * 0.7);
         const int want = killedInside ? prev : next;  // what the recovery file must hold now
         const std::string at = "run " + std::to_string(i) + " (" + (killedInside ? "inside" : "after") + " the write, " +
                                std::to_string(delay) + " us after it began): ";
