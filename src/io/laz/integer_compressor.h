@@ -39,7 +39,7 @@ private:
     FENESTRA_LAZ_HOT void writeCorrector(ArithmeticEncoder& enc, int32_t c, SymbolModel& kModel);
     FENESTRA_LAZ_HOT int32_t readCorrector(ArithmeticDecoder& dec, SymbolModel& kModel);
 
-    uint32_t m_bits, m_contexts, m_bitsHigh, m_range;
+    uint32_t m_bitsHigh;
     uint32_t m_corrBits = 0, m_corrRange = 0;
     int32_t m_corrMin = 0, m_corrMax = 0;
     uint32_t m_k = 0;
@@ -51,7 +51,7 @@ private:
 // ---- inline hot paths -------------------------------------------------------------------------
 
 inline IntegerCompressor::IntegerCompressor(uint32_t bits, uint32_t contexts, uint32_t bitsHigh, uint32_t range)
-    : m_bits(bits), m_contexts(contexts), m_bitsHigh(bitsHigh), m_range(range) {
+    : m_bitsHigh(bitsHigh) {
     if (range) {
         // Values in [0, range): the corrector needs ceil(log2(range)) bits and wraps around range.
         m_corrBits = 0;
