@@ -799,6 +799,10 @@ static void splitRegion(const std::vector<glm::dvec2>& points, double width, dou
             return v[v.size() / 2];
         };
         std::vector<FloorRow> before = g.floors;  // visible openings only: sources never chain
+        // Whether any point lies in [x0, x1) × [y0, y1).
+        auto scannedAt = [&](double x0, double x1, double y0, double y1) {
+            return std::any_of(points.begin(), points.end(), [&](const glm::dvec2& q) { return q.y >= y0 && q.y < y1 && q.x >= x0 && q.x < x1; });
+        };
         for (int i = 0; i < nf; ++i) {
             FloorRow& f = g.floors[i];
             if (f.kind != FloorKind::Regular) continue;  // the confident floor too: its occluded tiles
@@ -818,14 +822,15 @@ static void splitRegion(const std::vector<glm::dvec2>& points, double width, dou
                 // Nor is it sky where wall was scanned in the band's upper quarter on both sides of the tile: a
                 // crown hiding whole columns up to the wall's top (tall-ground at 40 %: 10 of 50 windows were
                 // left out). Beside a gable or above a hidden step one side is sky.
-                auto scannedAt = [&](double x0, double x1, double y0, double y1) {
-                    return std::any_of(points.begin(), points.end(), [&](const glm::dvec2& q) { return q.y >= y0 && q.y < y1 && q.x >= x0 && q.x < x1; });
+                auto wallAbove = [&] {
+                    return scannedAt(ex[j], ex[j + 1], yq, std::numeric_limits<double>::max()) ||
+                           (scannedAt(-1.0, ex[j], yq, f.top) && scannedAt(ex[j + 1], width + 1.0, yq, f.top));
                 };
-                const bool wallAbove = scannedAt(ex[j], ex[j + 1], yq, std::numeric_limits<double>::max()) ||
-                                       (scannedAt(-1.0, ex[j], yq, f.top) && scannedAt(ex[j + 1], width + 1.0, yq, f.top));
                 // Relative to the confident floor's tile, unless that is occluded itself (a crown over every
-                // floor of the column): then, as for the confident floor, to a fully scanned tile.
-                occluded[j] = noPoints || (wallAbove && mine < p.replicateBelow * (i == g.confidentFloor || ref < p.replicateBelow ? 1.0 : ref));
+                // floor of the column): then, as for the confident floor, to a fully scanned tile. The
+                // point scans of wallAbove only for a tile that is short of points.
+                const bool shadowed = mine < p.replicateBelow * (i == g.confidentFloor || ref < p.replicateBelow ? 1.0 : ref);
+                occluded[j] = noPoints || (shadowed && wallAbove());
                 const Opening2D* o = openingIn(before[i], j);
                 if (!o || occluded[j]) continue;
                 // Window-like: about the size (±35 %) of one of the confident floor's openings.
