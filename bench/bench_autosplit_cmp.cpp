@@ -214,9 +214,9 @@ int main(int argc, char** argv) {
                     const std::vector<int>* best = &r.regions[0].splits;
                     double bestF = -1.0;
                     for (const SplitAlternative& alt : r.alternatives) {
-                        const int tp = matchCount(alt.regions[0].splits, truth, g_tol * ext);
-                        const double f = 2.0 * tp / std::max<double>(1.0, static_cast<double>(alt.regions[0].splits.size() + truth.size()));
-                        if (f > bestF) bestF = f, best = &alt.regions[0].splits;
+                        Counts one;
+                        score(one, alt.regions[0].splits, truth, ext);
+                        if (one.f1() > bestF) bestF = one.f1(), best = &alt.regions[0].splits;
                     }
                     score(oracle[half][axis], *best, truth, ext);
                     if (std::getenv("CMP_EVAL_ALTS") && half == 0)
