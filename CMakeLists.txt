@@ -3,7 +3,7 @@ project(Fenestra VERSION 0.1.0 LANGUAGES CXX C)
 
 # Layers (see docs/ARCHITECTURE.md and ../shared/STYLE.md):
 #   fenestra_model  <- std + header-only libs (GLM, nlohmann-json)
-#   fenestra_algo   <- model + OpenCV, Eigen, CGAL (CGAL only in a few isolated .cpp files)
+#   fenestra_algo   <- model + Eigen, CGAL (CGAL only in a few isolated .cpp files)
 #   fenestra_render <- model + algo + OpenGL, Embree
 #   fenestra (app)  <- everything, GLFW + Dear ImGui
 #   fenestra-cli    <- model + algo only
@@ -29,7 +29,6 @@ find_package(PkgConfig REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(glm REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-include(FenestraOpenCV)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 

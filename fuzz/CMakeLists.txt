@@ -4,26 +4,19 @@
 # seeds (written by fuzz_make_seeds from the project's own writers and synth), regression/<format>/
 # every input that once failed (replayed by fenestra_io_tests' FuzzRegression tests).
 set(FENESTRA_FUZZ_TARGETS ply las laz pcd xyz obj off citygml cityjson citymodel offc project script image)
-# The image reader (loadImage, OpenCV imgcodecs) is compiled into the targets that need it rather
-# than linking fenestra_algo, so fuzzing never waits for the CGAL translation units.
-if(EXISTS ${PROJECT_SOURCE_DIR}/src/io/image_io.cpp)
-  set(FENESTRA_FUZZ_IMAGE_SOURCES "")
-else()
-  set(FENESTRA_FUZZ_IMAGE_SOURCES ${PROJECT_SOURCE_DIR}/src/algo/image_io.cpp)
-endif()
+# The targets link fenestra_io (the image reader included), never fenestra_algo, so fuzzing never
+# waits for the CGAL translation units.
 foreach(format ${FENESTRA_FUZZ_TARGETS})
   add_executable(fuzz_${format} fuzz_${format}.cpp)
   target_link_libraries(fuzz_${format} PRIVATE fenestra_io fenestra_model)
   target_link_options(fuzz_${format} PRIVATE -fsanitize=fuzzer)
   fenestra_target_warnings(fuzz_${format})
 endforeach()
-target_sources(fuzz_image PRIVATE ${FENESTRA_FUZZ_IMAGE_SOURCES})
-target_link_libraries(fuzz_image PRIVATE ${OpenCV_LIBS})
 
 # Seed writer: `fuzz_make_seeds DIR SOURCE_DIR` writes DIR/<format>/* (run by hand when a format grows;
 # the output is committed under fuzz/corpus).
-add_executable(fuzz_make_seeds make_seeds.cpp ${PROJECT_SOURCE_DIR}/src/algo/photo/facade_generator.cpp ${FENESTRA_FUZZ_IMAGE_SOURCES})
-target_link_libraries(fuzz_make_seeds PRIVATE fenestra_io fenestra_model ${OpenCV_LIBS})
+add_executable(fuzz_make_seeds make_seeds.cpp ${PROJECT_SOURCE_DIR}/src/algo/photo/facade_generator.cpp)
+target_link_libraries(fuzz_make_seeds PRIVATE fenestra_io fenestra_model)
 target_include_directories(fuzz_make_seeds PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(fuzz_make_seeds PRIVATE FENESTRA_SHARED_DATA="")  # io_test_util.h names it
 fenestra_target_warnings(fuzz_make_seeds)

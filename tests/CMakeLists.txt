@@ -1,4 +1,4 @@
-# One GoogleTest executable per layer, so the model tests link without a display or OpenCV.
+# One GoogleTest executable per layer, so the model tests link without a display or CGAL.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 

@@ -1,5 +1,5 @@
 # fenestra_io: point-cloud and mesh file formats (PLY, XYZ/TXT/PTS/CSV, LAS, PCD, OBJ, OFF,
-# CityGML, CityJSON). Depends on the model's data types; no GL, no OpenCV.
+# CityGML, CityJSON). Depends on the model's data types; no GL.
 find_package(tinyobjloader REQUIRED)
 # The _double build of the same library: OBJ exports of georeferenced models (UTM, ~10^6 m) lose
 # centimetres in float.

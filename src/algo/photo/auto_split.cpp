@@ -1,12 +1,11 @@
 #include "algo/photo/auto_split.h"
 
+#include "algo/photo/image_filters.h"
 #include "algo/photo/potts_dp.h"
 #include "algo/photo/wpgma.h"
 #include "model/error.h"
 
 #include <Eigen/Core>
-#include <opencv2/core.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -34,65 +33,27 @@ int oddAtLeastOne(int v) { return std::max(1, v % 2 == 0 ? v + 1 : v); }
 // The paper's low-frequency image G, exactly: Gaussian with kernel (w/2 × h/2, made odd) and
 // sigma = max(w,h)/10, per channel, reflected borders. The full-resolution separable filter costs
 // w·h·(w+h)/2 multiply-adds (≈1 s for 1024×768), hence the decimated evaluation below by default.
-cv::Mat exactLowFrequency(const cv::Mat& src) {
-    const int w = src.cols;
-    const int h = src.rows;
+ImageRgbF exactLowFrequency(const ImageRgbF& src) {
+    const int w = src.width;
+    const int h = src.height;
     const double sigma = std::max(w, h) / 10.0;
-    cv::Mat g;
-    cv::GaussianBlur(src, g, cv::Size(oddAtLeastOne(w / 2), oddAtLeastOne(h / 2)), sigma, sigma, cv::BORDER_REFLECT_101);
-    return g;
+    return gaussianBlur(src, oddAtLeastOne(w / 2), oddAtLeastOne(h / 2), sigma, sigma);
 }
 
-// 1-D resampling taps with cv::resize semantics: area averaging when shrinking (INTER_AREA),
-// linear interpolation (half-pixel centres) when growing.
-struct Taps {
-    std::vector<int> begin;  // taps of output j: [begin[j], begin[j+1])
-    std::vector<int> index;
-    std::vector<float> weight;
-};
-
-Taps resampleTaps(int inLen, int outLen) {
-    Taps t;
-    t.begin.push_back(0);
-    const double scale = static_cast<double>(inLen) / outLen;
-    for (int j = 0; j < outLen; ++j) {
-        if (outLen <= inLen) {
-            const double a = j * scale, b = (j + 1) * scale;
-            for (int i = static_cast<int>(std::floor(a)); i < std::min(inLen, static_cast<int>(std::ceil(b))); ++i) {
-                const double overlap = std::min(b, i + 1.0) - std::max(a, static_cast<double>(i));
-                if (overlap <= 1e-12) continue;
-                t.index.push_back(i);
-                t.weight.push_back(static_cast<float>(overlap / scale));
-            }
-        } else {
-            const double src = std::clamp((j + 0.5) * scale - 0.5, 0.0, inLen - 1.0);
-            const int i0 = static_cast<int>(std::floor(src));
-            const int i1 = std::min(i0 + 1, inLen - 1);
-            const float w1 = static_cast<float>(src - i0);
-            t.index.push_back(i0);
-            t.weight.push_back(1.0f - w1);
-            t.index.push_back(i1);
-            t.weight.push_back(w1);
-        }
-        t.begin.push_back(static_cast<int>(t.index.size()));
-    }
-    return t;
-}
-
-// Region -> P (CV_32FC3): one row per unit being clustered (image rows for Horizontal, image
+// Region -> P (samples wide, one row per unit being clustered: image rows for Horizontal, image
 // columns for Vertical), each resampled to `samples` values per channel along the row. Reads the
 // 8-bit image directly, so no full-resolution float copy of the region is ever made (for
 // 2048×2048 such a copy alone costs more than the whole split).
 template <typename T>
-void pooledRows(const T* data, std::size_t rowStride, const PixelRect& r, bool horizontal, int samples, cv::Mat& out) {
+void pooledRows(const T* data, std::size_t rowStride, const PixelRect& r, bool horizontal, int samples, ImageRgbF& out) {
     const int units = horizontal ? r.h : r.w;
     const int length = horizontal ? r.w : r.h;
-    const Taps taps = resampleTaps(length, samples);
-    out.create(units, samples, CV_32FC3);
+    const ResamplingTaps taps = resamplingTaps(length, samples, Resampling::Area);
+    out = ImageRgbF(samples, units);
     if (horizontal) {
         for (int y = 0; y < units; ++y) {
             const T* src = data + static_cast<std::size_t>(r.y + y) * rowStride + 3 * static_cast<std::size_t>(r.x);
-            float* dst = out.ptr<float>(y);
+            float* dst = out.row(y);
             for (int j = 0; j < samples; ++j) {
                 float a0 = 0, a1 = 0, a2 = 0;
                 for (int t = taps.begin[j]; t < taps.begin[j + 1]; ++t) {
@@ -117,7 +78,7 @@ void pooledRows(const T* data, std::size_t rowStride, const PixelRect& r, bool h
                 for (int i = 0; i < 3 * units; ++i) acc[static_cast<std::size_t>(i)] += w * src[i];
             }
             for (int x = 0; x < units; ++x) {
-                float* dst = out.ptr<float>(x) + 3 * j;
+                float* dst = out.row(x) + 3 * j;
                 dst[0] = acc[3 * static_cast<std::size_t>(x)];
                 dst[1] = acc[3 * static_cast<std::size_t>(x) + 1];
                 dst[2] = acc[3 * static_cast<std::size_t>(x) + 2];
@@ -132,30 +93,27 @@ void pooledRows(const T* data, std::size_t rowStride, const PixelRect& r, bool h
 // exact filter followed by the pooling: box s²/12 + (s·sigma_s)² + tent s²/6 = sigma² (+ p²/12
 // along the row, where the pooling by p = fullWidth/samples already blurred the reference).
 // Returns false (P untouched) when the Gaussian is too narrow to decimate (s <= 1).
-bool subtractDecimatedLowFrequency(cv::Mat& P, int fullWidth) {
+bool subtractDecimatedLowFrequency(ImageRgbF& P, int fullWidth) {
     const int w = fullWidth;
-    const int h = P.rows;
+    const int h = P.height;
     const int kx = oddAtLeastOne(w / 2);
     const int ky = oddAtLeastOne(h / 2);
     const double sigma = std::max(w, h) / 10.0;
     const int s = static_cast<int>(std::floor(sigma / 8.0));
     if (s <= 1) return false;
-    const double pool = static_cast<double>(w) / P.cols;
-    const cv::Size small((w + s - 1) / s, (h + s - 1) / s);
-    cv::Mat down, blurred, up;
-    cv::resize(P, down, small, 0, 0, cv::INTER_AREA);
+    const double pool = static_cast<double>(w) / P.width;
+    const ImageRgbF down = resize(P, (w + s - 1) / s, (h + s - 1) / s, Resampling::Area);
     const double sigmaX = std::sqrt(std::max(sigma * sigma + pool * pool / 12.0 - s * s / 4.0, 0.25)) / s;
     const double sigmaY = std::sqrt(std::max(sigma * sigma - s * s / 4.0, 0.25)) / s;
     const int kxs = 2 * static_cast<int>(std::lround((kx / 2) / static_cast<double>(s))) + 1;
     const int kys = 2 * static_cast<int>(std::lround((ky / 2) / static_cast<double>(s))) + 1;
-    cv::GaussianBlur(down, blurred, cv::Size(kxs, kys), sigmaX, sigmaY, cv::BORDER_REFLECT_101);
-    cv::resize(blurred, up, P.size(), 0, 0, cv::INTER_LINEAR);
-    P -= up;
+    const ImageRgbF up = resize(gaussianBlur(down, kxs, kys, sigmaX, sigmaY), P.width, P.height, Resampling::Linear);
+    for (std::size_t i = 0; i < P.data.size(); ++i) P.data[i] -= up.data[i];
     return true;
 }
 
 // The oriented, low-pass-free, pooled rows of one region (see pooledRows).
-void regionFeatures(const ImageRgb8& image, const PixelRect& r, bool horizontal, int samples, bool exact, cv::Mat& P) {
+void regionFeatures(const ImageRgb8& image, const PixelRect& r, bool horizontal, int samples, bool exact, ImageRgbF& P) {
     const std::size_t stride = 3 * static_cast<std::size_t>(image.width);
     const int fullWidth = horizontal ? r.w : r.h;
     if (!exact) {
@@ -163,13 +121,13 @@ void regionFeatures(const ImageRgb8& image, const PixelRect& r, bool horizontal,
         if (subtractDecimatedLowFrequency(P, fullWidth)) return;
     }
     // Exact (or too small to decimate): full-resolution filter, then pool.
-    cv::Mat whole(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.data.data()));
-    cv::Mat f;
-    whole(cv::Rect(r.x, r.y, r.w, r.h)).convertTo(f, CV_32FC3);
-    if (!horizontal) f = f.t();
-    f -= exactLowFrequency(f);
-    const PixelRect all{0, 0, f.cols, f.rows};
-    pooledRows(f.ptr<float>(0), f.step1(), all, true, samples, P);
+    ImageRgbF f(r.w, r.h);
+    for (int y = 0; y < r.h; ++y) std::copy(image.at(r.x, r.y + y), image.at(r.x, r.y + y) + 3 * r.w, f.row(y));
+    if (!horizontal) f = transposed(f);
+    const ImageRgbF g = exactLowFrequency(f);
+    for (std::size_t i = 0; i < f.data.size(); ++i) f.data[i] -= g.data[i];
+    const PixelRect all{0, 0, f.width, f.height};
+    pooledRows(f.data.data(), 3 * static_cast<std::size_t>(f.width), all, true, samples, P);
 }
 
 void validate(const ImageRgb8& image, std::span<const PixelRect> regions, SplitDirection dir,
@@ -259,11 +217,11 @@ std::vector<float> lowFrequencyImage(const ImageRgb8& image, bool exact) {
     if (image.empty() || image.data.size() != static_cast<std::size_t>(image.width) * image.height * 3)
         throw InvalidArgumentError("low-pass: the image is empty or its buffer does not match its size");
     // G = I - (I - G), through the same code autoSplit runs (pooling to the full width = identity).
-    cv::Mat P;
+    ImageRgbF P;
     regionFeatures(image, {0, 0, image.width, image.height}, true, image.width, exact, P);
     std::vector<float> out(static_cast<std::size_t>(image.width) * image.height * 3);
     for (int y = 0; y < image.height; ++y) {
-        const float* row = P.ptr<float>(y);
+        const float* row = P.row(y);
         const std::uint8_t* src = image.at(0, y);
         float* dst = out.data() + static_cast<std::size_t>(3) * image.width * y;
         for (int i = 0; i < 3 * image.width; ++i) dst[i] = src[i] - row[i];
@@ -311,11 +269,11 @@ SplitResult autoSplit(const ImageRgb8& image, std::span<const PixelRect> regions
     Eigen::MatrixXf features(dim, n);
     {
         int col = 0;
-        cv::Mat P;
+        ImageRgbF P;
         for (const PixelRect& r : regions) {
             regionFeatures(image, r, horizontal, samples, params.exactLowpass, P);
-            for (int y = 0; y < P.rows; ++y, ++col) {
-                const float* src = P.ptr<float>(y);
+            for (int y = 0; y < P.height; ++y, ++col) {
+                const float* src = P.row(y);
                 std::copy(src, src + dim, features.col(col).data());
             }
         }

@@ -1,8 +1,7 @@
 #include "algo/photo/meta_image.h"
 
+#include "algo/photo/image_filters.h"
 #include "model/error.h"
-
-#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -20,19 +19,17 @@ PixelRect pixelRectOf(const Rect& r, int imageWidth, int imageHeight) {
 ImageRgb8 averageRegions(const ImageRgb8& image, std::span<const PixelRect> regions, int width, int height) {
     if (regions.empty()) throw InvalidArgumentError("a meta-image needs at least one region");
     if (width <= 0 || height <= 0) throw InvalidArgumentError("a meta-image needs a positive size");
-    const cv::Mat src(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.data.data()));
-    cv::Mat sum = cv::Mat::zeros(height, width, CV_32FC3);
+    std::vector<float> sum(static_cast<std::size_t>(width) * height * 3, 0.0f);
     for (const PixelRect& r : regions) {
         if (r.w <= 0 || r.h <= 0 || r.x < 0 || r.y < 0 || r.x + r.w > image.width || r.y + r.h > image.height)
             throw InvalidArgumentError("meta-image region is empty or outside the image");
-        cv::Mat resized;
-        cv::resize(src(cv::Rect(r.x, r.y, r.w, r.h)), resized, cv::Size(width, height), 0, 0,
-                   r.w >= width && r.h >= height ? cv::INTER_AREA : cv::INTER_LINEAR);
-        cv::accumulate(resized, sum);
+        const ImageRgbF resized =
+            resize(image, r, width, height, r.w >= width && r.h >= height ? Resampling::Area : Resampling::Linear);
+        for (std::size_t i = 0; i < sum.size(); ++i) sum[i] += resized.data[i];
     }
     ImageRgb8 out(width, height);
-    cv::Mat dst(height, width, CV_8UC3, out.data.data());
-    sum.convertTo(dst, CV_8UC3, 1.0 / static_cast<double>(regions.size()));
+    const float scale = 1.0f / static_cast<float>(regions.size());
+    for (std::size_t i = 0; i < sum.size(); ++i) out.data[i] = toByte(sum[i] * scale);
     return out;
 }
 

@@ -1,9 +1,8 @@
 #include "algo/photo/rectify.h"
 
+#include "algo/photo/image_filters.h"
 #include "io/image_io.h"
 #include "model/error.h"
-
-#include <opencv2/imgproc.hpp>
 
 #include <cmath>
 #include <filesystem>
@@ -33,14 +32,8 @@ ImageRgb8 rectifyImage(const ImageRgb8& source, const std::array<Vec2, 4>& c, in
     if (height <= 0) height = static_cast<int>(std::lround((len(c[0], c[3]) + len(c[1], c[2])) * 0.5));
     if (width < 2 || height < 2 || width > 16384 || height > 16384)
         throw InvalidArgumentError("rectify: output size " + std::to_string(width) + "x" + std::to_string(height) + " is out of range (2..16384)");
-    const cv::Point2f src[4] = {{float(c[0].x), float(c[0].y)}, {float(c[1].x), float(c[1].y)}, {float(c[2].x), float(c[2].y)}, {float(c[3].x), float(c[3].y)}};
-    const cv::Point2f dst[4] = {{0, 0}, {float(width), 0}, {float(width), float(height)}, {0, float(height)}};
-    const cv::Mat H = cv::getPerspectiveTransform(src, dst);
-    const cv::Mat in(source.height, source.width, CV_8UC3, const_cast<std::uint8_t*>(source.data.data()));
-    ImageRgb8 out(width, height);
-    cv::Mat o(height, width, CV_8UC3, out.data.data());
-    cv::warpPerspective(in, o, H, o.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0, 0, 0));
-    return out;
+    const std::array<Vec2, 4> rectangle{Vec2{0, 0}, Vec2{double(width), 0}, Vec2{double(width), double(height)}, Vec2{0, double(height)}};
+    return warpPerspective(source, perspectiveTransform(c, rectangle), width, height);
 }
 
 void registerRectifyAction(ActionRegistry& r, std::shared_ptr<ImageCache> images) {
