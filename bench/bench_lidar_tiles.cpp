@@ -13,6 +13,9 @@
 //   sample (assets/scans, what scripts/run.sh enhances).
 //
 //   taskset -c 0 build/bench/bench_lidar_tiles [--quick]      (--quick: real walls only)
+//   build/bench/bench_lidar_tiles --seeds 5,6,7 [--occ 0.25,0.3] [--building gabled-shops|tall-ground|sample] [--detail]
+//       one line per synthetic case (placed / right / off) over seeds × occlusions and the sum; --detail adds
+//       every floor's lines and openings and every off placement with the rule that put it there
 
 #include "algo/lidar/enhance_pipeline.h"
 #include "algo/lidar/lidar_pipeline.h"
@@ -25,7 +28,9 @@
 #include "io/point_cloud_io.h"
 #include "model/coded_mesh.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -244,21 +249,95 @@ void enhanceCase(const std::string& name, const PointCloud& cloud, const Mesh& c
     rows.push_back(r);
 }
 
-void syntheticCase(const synth::BuildingSpec& spec, double occlusion, const std::vector<CodedPlanarMesh>& ts, const SplitParams& sp,
-                   const char* mode) {
+// The synthetic street scans: 200 k points, σ = 0.01 m, trees and a car sized to the occlusion share.
+synth::SynthOutput streetScan(const synth::BuildingSpec& spec, double occlusion, std::uint64_t seed) {
     synth::SynthSettings s;
     s.scan.targetPoints = 200000;
     s.scan.sigma = 0.01;
-    s.scan.seed = 7;
+    s.scan.seed = seed;
     s.occluders = occlusion > 0 ? synth::OccluderPreset::Paper : synth::OccluderPreset::None;
     if (occlusion > 0) s.occlusionTarget = occlusion;
-    const synth::SynthOutput out = synth::synthesize(spec, s);
+    return synth::synthesize(spec, s);
+}
+
+void syntheticCase(const synth::BuildingSpec& spec, double occlusion, const std::vector<CodedPlanarMesh>& ts, const SplitParams& sp,
+                   const char* mode) {
+    const synth::SynthOutput out = streetScan(spec, occlusion, 7);
     char name[96];
     std::snprintf(name, sizeof name, "%s %.0f %%", spec.name.c_str(), 100 * occlusion);
     enhanceCase(name, out.scan.cloud, out.coarse, nlohmann::json::parse(out.truthJson), ts, sp, mode);
 }
 
 const FaceCode kRecess{SculptOp::Difference, 0.25, 0.0, SculptDirection::Into};
+
+// --seeds: one synthetic building over seeds × occlusions, one line per case (placed / right / off), and
+// with --detail every off placement: its floor and tile, template, hole box, whether it was replicated
+// (and from which floor), the nearest truth box, and the floor's replication note.
+struct SeedTotals {
+    int placed = 0, right = 0, off = 0;
+};
+
+SeedTotals detailCase(const std::string& name, const PointCloud& cloud, const Mesh& coarse, const nlohmann::json& truth,
+                      const std::vector<CodedPlanarMesh>& ts, const SplitParams& sp, bool detail) {
+    EnhanceParams p;
+    p.split.split = sp;
+    const EnhanceResult res = runEnhance(cloud, coarse, ts, p);
+    const WallResult& w = res.split.walls[0];
+    const std::vector<Box> boxes = truthBoxes(truth, w, cloud.origin);
+    std::vector<TemplatePlacement> tps;
+    for (const WallPlacement& wp : res.placements[0]) tps.push_back(wp.placement);
+    std::vector<Box2> tb;
+    for (const Box& b : boxes) tb.push_back({b.x0, b.y0, b.x1, b.y1});
+    const std::vector<int> m = matchPlacementsToBoxes(tps, ts, tb, 0.1);
+    SeedTotals t;
+    t.placed = static_cast<int>(tps.size());
+    for (int k : m) (k >= 0 ? t.right : t.off) += 1;
+    std::printf("%s: placed %d right %d off %d (regions %zu, floors %zu, confident %d)\n", name.c_str(), t.placed, t.right, t.off, w.grid.regions.size(),
+                w.grid.floors.size(), w.grid.confidentFloor);
+    if (!detail) return t;
+    for (std::size_t i = 0; i < w.grid.floors.size(); ++i) {
+        const FloorRow& f = w.grid.floors[i];
+        std::printf("   floor %zu %s %.2f-%.2f conf %.2f cov %.2f size %.1f, columns:", i, toString(f.kind), f.bottom, f.top, f.confidence, f.coverage, f.size);
+        for (double c : f.columnLines) std::printf(" %.2f", c);
+        std::printf("\n     openings:");
+        for (const Opening2D& o : f.openings) std::printf(" [%.2f %.2f %.2f %.2f%s]", o.x0, o.y0, o.x1, o.y1, o.replicated ? (" r" + std::to_string(o.sourceFloor)).c_str() : "");
+        std::printf("\n");
+    }
+    for (std::size_t k = 0; k < tps.size(); ++k) {
+        if (m[k] >= 0) continue;
+        const TemplatePlacement& tp = tps[k];
+        const auto hb = ts[static_cast<std::size_t>(tp.templateIndex)].holeBounds();
+        const double x0 = tp.x + hb.x0, y0 = tp.y + hb.y0, x1 = tp.x + hb.x1, y1 = tp.y + hb.y1;
+        const Box* near = nullptr;
+        double bestD = 1e9;
+        for (const Box& b : boxes) {
+            const double d = std::max({std::abs(x0 - b.x0), std::abs(y0 - b.y0), std::abs(x1 - b.x1), std::abs(y1 - b.y1)});
+            if (d < bestD) {
+                bestD = d;
+                near = &b;
+            }
+        }
+        const FloorRow& f = w.grid.floors[static_cast<std::size_t>(tp.floor)];
+        int src = -2;
+        for (const Opening2D& o : f.openings)
+            if (0.5 * (o.x0 + o.x1) >= x0 - 0.5 && 0.5 * (o.x0 + o.x1) <= x1 + 0.5) src = o.replicated ? o.sourceFloor : -1;
+        std::printf("   off: floor %d (%s, %.2f-%.2f, region %d) tile %d %s [%.2f %.2f %.2f %.2f] %s%s; nearest truth %s [%.2f %.2f %.2f %.2f] d %.2f\n"
+                    "        floor note: %s\n",
+                    tp.floor, toString(f.kind), f.bottom, f.top, f.region, tp.column, ts[static_cast<std::size_t>(tp.templateIndex)].name.c_str(), x0, y0, x1,
+                    y1, tp.replicated ? "replicated" : "visible", src >= 0 ? (" from floor " + std::to_string(src)).c_str() : "",
+                    near ? near->kind.c_str() : "-", near ? near->x0 : 0, near ? near->y0 : 0, near ? near->x1 : 0, near ? near->y1 : 0, bestD,
+                    f.replication.c_str());
+    }
+    return t;
+}
+
+SeedTotals seedCase(const synth::BuildingSpec& spec, double occlusion, std::uint64_t seed, const std::vector<CodedPlanarMesh>& ts,
+                    const SplitParams& sp, bool detail) {
+    const synth::SynthOutput out = streetScan(spec, occlusion, seed);
+    char name[96];
+    std::snprintf(name, sizeof name, "%s %.0f %% seed %llu", spec.name.c_str(), 100 * occlusion, static_cast<unsigned long long>(seed));
+    return detailCase(name, out.scan.cloud, out.coarse, nlohmann::json::parse(out.truthJson), ts, sp, detail);
+}
 
 std::string fmtLines(int m, int t, double rmsd) {
     char b[48];
@@ -269,6 +348,50 @@ std::string fmtLines(int m, int t, double rmsd) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    if (argc > 1 && std::strcmp(argv[1], "--seeds") == 0) {
+        // --seeds 1,2,3,4 [--occ 0.25,0.3] [--building gabled-shops|tall-ground] [--detail]
+        auto list = [](const char* a) {
+            std::vector<double> v;
+            for (const char* q = a; *q;) {
+                char* e = nullptr;
+                v.push_back(std::strtod(q, &e));
+                q = *e ? e + 1 : e;
+            }
+            return v;
+        };
+        std::vector<double> seedList = argc > 2 ? list(argv[2]) : std::vector<double>{1, 2, 3, 4}, occ{0.25, 0.3};
+        std::string building = "gabled-shops";
+        bool detail = false;
+        for (int a = 3; a < argc; ++a) {
+            if (std::strcmp(argv[a], "--occ") == 0 && a + 1 < argc) occ = list(argv[++a]);
+            else if (std::strcmp(argv[a], "--building") == 0 && a + 1 < argc) building = argv[++a];
+            else if (std::strcmp(argv[a], "--detail") == 0) detail = true;
+        }
+        if (building == "sample") {  // the bundled sample (no seeds)
+            const std::string src = FENESTRA_SOURCE_DIR;
+            std::ifstream tin(src + "/assets/scans/truth.json");
+            detailCase("bundled sample", readPointCloud(src + "/assets/scans/scan.ply"), readMesh(src + "/assets/scans/coarse.obj"), nlohmann::json::parse(tin),
+                       {readCodedMesh(src + "/assets/templates/sample_window.offc"), readCodedMesh(src + "/assets/templates/sample_shop.offc")}, SplitParams{},
+                       detail);
+            return 0;
+        }
+        const synth::BuildingSpec spec = synth::namedBuilding(building);
+        const std::vector<CodedPlanarMesh> ts =
+            building == "tall-ground" ? std::vector<CodedPlanarMesh>{rectangleTemplate("window", 1.3, 1.8, {kRecess}), rectangleTemplate("small", 0.9, 1.1, {kRecess}),
+                                                                     rectangleTemplate("wide", 2.4, 1.8, {kRecess})}
+                                      : std::vector<CodedPlanarMesh>{rectangleTemplate("window", 1.2, 1.6, {kRecess}), rectangleTemplate("shop", 2.2, 2.4, {kRecess}),
+                                                                     rectangleTemplate("door", 1.2, 2.5, {kRecess})};
+        SeedTotals sum;
+        for (double o : occ)
+            for (double sd : seedList) {
+                const SeedTotals t = seedCase(spec, o, static_cast<std::uint64_t>(sd), ts, SplitParams{}, detail);
+                sum.placed += t.placed;
+                sum.right += t.right;
+                sum.off += t.off;
+            }
+        std::printf("sum: placed %d right %d off %d\n", sum.placed, sum.right, sum.off);
+        return 0;
+    }
     const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
     const auto t0 = std::chrono::steady_clock::now();
     const SplitParams paper = paperSplit(), now;

@@ -224,3 +224,49 @@ TEST(EnhanceEvidence, TallGroundFloorUnderDenseTreesKeepsEveryColumn) {
     EXPECT_EQ(s.right, 50);
     EXPECT_LE(s.off, 1);
 }
+
+// The gabled shop street with a quarter of the wall hidden (crowns over both steps of the outline, so one
+// region; the car and crowns over the shop front). Two ways replication invented windows here (tuning seeds
+// 5 and 16): (1) the shop band's two end doors, whose lower 0.5 m of outline the hull-distance rule drops,
+// passed as window-like evidence (1.2 × 1.95 m against the confident floor's 1.2 × 1.6 m), so every hidden
+// tile of the shop band got a window (6 off on seed 16); (2) a column line 2 cm left of the step above the
+// left house or the set-back put a sliver of the gable's wall inside the next tile, whose sky then counted
+// as wall above a hidden tile (3 off on seed 5). Now an opening whose outline continues into the hull band
+// is no evidence, and wall above a tile is looked for over its middle half. What stays off: the two end
+// doors themselves, fitted as they are seen (window template, 0.9 m high): doors reaching the ground get
+// no door template yet.
+TEST(EnhanceEvidence, GabledShopsUnderTreesNoWindowInTheShopBandOrTheSky) {
+    const std::vector<CodedPlanarMesh> ts{rectangleTemplate("window", 1.2, 1.6, {kRecess}), rectangleTemplate("shop", 2.2, 2.4, {kRecess}),
+                                          rectangleTemplate("door", 1.2, 2.5, {kRecess})};
+    struct Case {
+        std::uint64_t seed;
+        int right, off;
+    };
+    for (const Case c : {Case{5, 15, 0}, Case{16, 15, 2}}) {
+        const synth::SynthOutput sc = scanOf(synth::gabledShopsBuilding(), synth::OccluderPreset::Paper, 0.25, 200000, c.seed);
+        const nlohmann::json truth = nlohmann::json::parse(sc.truthJson);
+        const EnhanceResult r = runEnhance(sc.scan.cloud, sc.coarse, ts, EnhanceParams{});
+        ASSERT_GE(r.split.walls.size(), 1u);
+        const WallResult& w = r.split.walls[0];
+        std::vector<Opening2D> all = truthBoxes(truth, 0, "windows", w.wall.frame, sc.scan.cloud.origin);
+        const std::vector<Opening2D> doors = truthBoxes(truth, 0, "doors", w.wall.frame, sc.scan.cloud.origin);
+        all.insert(all.end(), doors.begin(), doors.end());
+        ASSERT_EQ(all.size(), 23u);
+        const Score s = score(r.placements[0], ts, all);
+        std::vector<TemplatePlacement> tp;
+        std::vector<Box2> boxes;
+        for (const WallPlacement& wp : r.placements[0]) tp.push_back(wp.placement);
+        for (const Opening2D& o : all) boxes.push_back({o.x0, o.y0, o.x1, o.y1});
+        const std::vector<int> m = matchPlacementsToBoxes(tp, ts, boxes, 0.1);
+        int replicatedOff = 0;
+        for (std::size_t i = 0; i < tp.size(); ++i) replicatedOff += tp[i].replicated && m[i] < 0;
+        std::printf("[ evidence ] gabled-shops 25 %% seed %llu: %zu placements (%d replicated), %d right, %d off (%d of them replicated)\n",
+                    static_cast<unsigned long long>(c.seed), tp.size(), s.replicated, s.right, s.off, replicatedOff);
+        for (const FloorRow& f : w.grid.floors) std::printf("    floor [%.2f, %.2f]: %s\n", f.bottom, f.top, f.replication.c_str());
+        EXPECT_EQ(s.right, c.right) << "seed " << c.seed;
+        EXPECT_EQ(s.off, c.off) << "seed " << c.seed;
+        EXPECT_EQ(replicatedOff, 0) << "seed " << c.seed << ": replication invented or misplaced a window";
+        ASSERT_FALSE(w.grid.floors.empty());
+        EXPECT_EQ(w.grid.floors[0].replicatedTiles, 0) << "seed " << c.seed << ": the shop band's visible part shows no window-like opening";
+    }
+}

@@ -395,7 +395,7 @@ double mutualInformation(const std::vector<int>& a, const std::vector<int>& b) {
 // ecell, ec × er, column 0 at the region's left edge); hull the convex hull of the wall's points.
 static void splitRegion(const std::vector<glm::dvec2>& points, double width, double height, const SplitParams& p, FacadeGrid& g,
                  const std::vector<int>& comp, const std::vector<char>& bigComp, int ec, int er, double ecell,
-                 const std::vector<glm::dvec2>& hull) {
+                 const std::vector<glm::dvec2>& hull, const std::vector<glm::dvec2>& hullBand) {
     auto t = Clock::now();
     // ---- horizontal splitting: floors ----
     t = Clock::now();
@@ -799,6 +799,22 @@ static void splitRegion(const std::vector<glm::dvec2>& points, double width, dou
             return v[v.size() / 2];
         };
         std::vector<FloorRow> before = g.floors;  // visible openings only: sources never chain
+        // An opening next to the convex hull may have lost its outline there to the hull-distance rule
+        // (a door or shop window down to the ground, an opening under the roof edge): its extent is not
+        // known, so it is no evidence of a window-like opening and no source to copy (gabled-shops: the
+        // two end doors, cut at 0.58 m, passed as windows and the shop band got windows in every tile).
+        // Cut = an outline of the hull band (a dropped boundary point at least alpha inside the hull, so
+        // not the wall's own edge) continues the opening's box towards the hull: within alpha of its
+        // sides and d + alpha beyond its ends, or the other way round.
+        auto cutByHull = [&](const Opening2D& o) {
+            const double a = g.alpha, da = p.hullDistance + g.alpha;
+            return std::any_of(hullBand.begin(), hullBand.end(), [&](const glm::dvec2& q) {
+                return (q.x >= o.x0 - a && q.x <= o.x1 + a && q.y >= o.y0 - da && q.y <= o.y1 + da) ||
+                       (q.x >= o.x0 - da && q.x <= o.x1 + da && q.y >= o.y0 - a && q.y <= o.y1 + a);
+            });
+        };
+        for (FloorRow& f : before)
+            f.openings.erase(std::remove_if(f.openings.begin(), f.openings.end(), cutByHull), f.openings.end());
         // Whether any point lies in [x0, x1) × [y0, y1).
         auto scannedAt = [&](double x0, double x1, double y0, double y1) {
             return std::any_of(points.begin(), points.end(), [&](const glm::dvec2& q) { return q.y >= y0 && q.y < y1 && q.x >= x0 && q.x < x1; });
@@ -822,8 +838,11 @@ static void splitRegion(const std::vector<glm::dvec2>& points, double width, dou
                 // Nor is it sky where wall was scanned in the band's upper quarter on both sides of the tile: a
                 // crown hiding whole columns up to the wall's top (tall-ground at 40 %: 10 of 50 windows were
                 // left out). Beside a gable or above a hidden step one side is sky.
+                // "Above the tile" is its middle half: a sliver of the neighbouring wall inside the tile
+                // (its column line 2 cm left of a set-back's step) is no wall over the tile.
+                const double quarter = 0.25 * (ex[j + 1] - ex[j]);
                 auto wallAbove = [&] {
-                    return scannedAt(ex[j], ex[j + 1], yq, std::numeric_limits<double>::max()) ||
+                    return scannedAt(ex[j] + quarter, ex[j + 1] - quarter, yq, std::numeric_limits<double>::max()) ||
                            (scannedAt(-1.0, ex[j], yq, f.top) && scannedAt(ex[j + 1], width + 1.0, yq, f.top));
                 };
                 // Relative to the confident floor's tile, unless that is occluded itself (a crown over every
@@ -1111,14 +1130,14 @@ static std::vector<double> regionCuts(const std::vector<glm::dvec2>& points, con
 // Splits each region on its own (splitRegion) and gathers the regions' floors into g.
 static void splitRegions(const std::vector<glm::dvec2>& points, double width, double height, const SplitParams& p, FacadeGrid& g,
                          const std::vector<int>& comp, const std::vector<char>& bigComp, int ec, int er, double ecell,
-                         const std::vector<glm::dvec2>& hull) {
+                         const std::vector<glm::dvec2>& hull, const std::vector<glm::dvec2>& hullBand) {
     std::vector<double> tops;
     const std::vector<double> cuts = regionCuts(points, g.boundary, width, height, ecell, p, &tops);
     std::vector<double> edges{0.0};
     edges.insert(edges.end(), cuts.begin(), cuts.end());
     edges.push_back(width);
     if (edges.size() == 2) {
-        splitRegion(points, width, height, p, g, comp, bigComp, ec, er, ecell, hull);
+        splitRegion(points, width, height, p, g, comp, bigComp, ec, er, ecell, hull, hullBand);
         FacadeRegion r;
         r.x0 = 0.0;
         r.x1 = width;
@@ -1167,9 +1186,11 @@ static void splitRegions(const std::vector<glm::dvec2>& points, double width, do
                     if (wx >= 0 && wx < ec) rcomp[static_cast<std::size_t>(cy) * rec + cx] = comp[static_cast<std::size_t>(cy) * ec + wx];
                 }
         }
-        std::vector<glm::dvec2> rhull = hull;
+        std::vector<glm::dvec2> rhull = hull, rband;
         for (auto& q : rhull) q.x -= xa;
-        splitRegion(pts, r.width, top, p, r, rcomp, bigComp, rec, rer, ecell, rhull);
+        for (const auto& q : hullBand)
+            if (q.x >= xa && q.x < xb && q.y <= top) rband.push_back({q.x - xa, q.y});
+        splitRegion(pts, r.width, top, p, r, rcomp, bigComp, rec, rer, ecell, rhull, rband);
         FacadeRegion reg;
         reg.x0 = xa;
         reg.x1 = xb;
@@ -1311,16 +1332,20 @@ FacadeGrid splitFacade(const std::vector<glm::dvec2>& points, double width, doub
             }
         return false;
     };
+    // The hull band: boundary points dropped by the hull rule that lie at least alpha inside the hull (not
+    // the wall's own edge): outlines of openings next to it, which replication must not take as whole.
+    std::vector<glm::dvec2> hullBand;
     for (std::uint32_t i : bidx) {
         const glm::dvec2& q = thin[i];
         if (nearShadow(q)) continue;
         double d = std::numeric_limits<double>::max();
         for (std::size_t k = 0; k < hull.size(); ++k) d = std::min(d, segmentDistance(q, hull[k], hull[(k + 1) % hull.size()]));
         if (d > p.hullDistance) g.boundary.push_back(q);
+        else if (d >= g.alpha) hullBand.push_back(q);
     }
     g.ms.boundary = msSince(t);
 
-    splitRegions(points, width, height, p, g, comp, bigComp, ec, er, ecell, hull);
+    splitRegions(points, width, height, p, g, comp, bigComp, ec, er, ecell, hull, hullBand);
     return g;
 }
 
