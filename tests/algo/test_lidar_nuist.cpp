@@ -39,10 +39,12 @@ struct Expected {
 // unseen; 7 before: the gable window at 8.9–10.9 × 7.8–8.6 m was cut by a second line at 9.73 m), but
 // the gable region's one column line lies at 9.52 m, not at the truth's 7.76 m: it crosses the window
 // and door below and the gable window, each keeping 60–80 % of its box in one tile (see the doc).
-// Building 2: every element alone and all four column lines, but the gable's lower floor line sits
-// 0.4 m above the truth (doors and canopy band join the outside and their outlines are dropped).
+// Building 2: every element alone and all four column lines. The gable's lower floor line lies in the
+// middle of the canopy band, the strip without points across the region (3.77 m for the truth's 3.81 m;
+// it was 4.20 m, under the first window side's lowest boundary point, RMSD 0.288 m); the upper one is
+// 0.1 m low (7.38 for 7.48 m: the windows below join the canopy's shadow and lose their tops).
 constexpr Expected kBuilding1{8, 8, 2, 2, 0.06, 0.08, 1};
-constexpr Expected kBuilding2{9, 9, 4, 2, 0.05, 0.3, 1};
+constexpr Expected kBuilding2{9, 9, 4, 2, 0.05, 0.08, 1};
 
 }  // namespace
 

@@ -472,7 +472,31 @@ static void splitRegion(const std::vector<glm::dvec2>& points, double width, dou
             std::vector<double> sills;
             for (std::size_t k = 1; k < g.floorLines.size(); ++k) sills.push_back(lowestAbove(g.floorLines[k]) - g.floorLines[k]);
             std::nth_element(sills.begin(), sills.begin() + static_cast<long>(sills.size() / 2), sills.end());
-            const double y = lowestAbove(g.floorLines.front()) - sills[sills.size() / 2];
+            double y = lowestAbove(g.floorLines.front()) - sills[sills.size() / 2];
+            // Unless the band is no blank wall but hidden: a strip with no points across the region's
+            // whole width (a canopy over the shop front; NUIST building 2 at 3.3-4.2 m) between the
+            // bottom and the lowest row is what separates the floors, and the line lies in its middle.
+            // There the shop doors and the windows above join the canopy's shadow, their outlines are
+            // dropped, and the row's lowest boundary point is a window's side, not its sill (4.20 m
+            // for the truth's 3.81 m).
+            const double c = std::max(0.05, 2.0 * g.spacing);
+            const std::size_t rows = static_cast<std::size_t>(lowestAbove(g.floorLines.front()) / c), cols = static_cast<std::size_t>(width / c) + 1;
+            if (rows > 0 && rows < 100000 && cols < 100000) {
+                std::vector<std::vector<char>> seen(rows, std::vector<char>(cols, 0));
+                for (const auto& q : points)
+                    if (q.y >= 0 && q.x >= 0 && static_cast<std::size_t>(q.y / c) < rows && static_cast<std::size_t>(q.x / c) < cols)
+                        seen[static_cast<std::size_t>(q.y / c)][static_cast<std::size_t>(q.x / c)] = 1;
+                std::size_t best = 0, bestEnd = 0, run = 0;
+                for (std::size_t r = 0; r < rows; ++r) {
+                    const bool empty = 20 * std::count(seen[r].begin(), seen[r].end(), 1) < static_cast<long>(cols);  // under 5 % of the width
+                    run = empty ? run + 1 : 0;
+                    if (run >= best && run > 0) {
+                        best = run;
+                        bestEnd = r + 1;
+                    }
+                }
+                if (static_cast<double>(best) * c >= 0.3) y = (static_cast<double>(bestEnd) - 0.5 * static_cast<double>(best)) * c;
+            }
             if (y >= p.minFloorHeight && g.floorLines[1] - y >= p.minFloorHeight) g.floorLines.front() = y;
         }
     }
