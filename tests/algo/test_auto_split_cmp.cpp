@@ -1,6 +1,6 @@
 // The auto-split default on real façade photos: CMP 61-120, the half the defaults were NOT tuned
 // on (docs/autosplit.md), scored like ../shared/tools/score_splits_cmp.py. Skips when the shared
-// data is absent. The floors are the measured F1 (h 0.725, v 0.667 on 61-120; 0.748 / 0.752 on
+// data is absent. The floors are the measured F1 (h 0.731, v 0.667 on 61-120; 0.760 / 0.752 on
 // 1-60) rounded down by about 0.01.
 #include "algo/photo/auto_split.h"
 #include "common/cmp_facades.h"
@@ -34,14 +34,14 @@ TEST(AutoSplitCmp, DefaultKeepsItsHeldOutF1) {
     if (!std::filesystem::exists(std::string(FENESTRA_SHARED_DATA) + "/cmp/cmp_b0061.xml")) GTEST_SKIP() << "no CMP data";
     const HalfScore held = scoreDefault(61, 120);
     ASSERT_GT(held.h.truth, 300);  // 60 images' window edges, not an empty read
-    EXPECT_GE(held.h.f1(), 0.715) << "h: tp " << held.h.tp << " pred " << held.h.pred << " truth " << held.h.truth;
+    EXPECT_GE(held.h.f1(), 0.72) << "h: tp " << held.h.tp << " pred " << held.h.pred << " truth " << held.h.truth;
     EXPECT_GE(held.v.f1(), 0.655) << "v: tp " << held.v.tp << " pred " << held.v.pred << " truth " << held.v.truth;
 }
 
 TEST(AutoSplitCmp, DefaultKeepsItsF1OnTheTuningHalf) {
     if (!std::filesystem::exists(std::string(FENESTRA_SHARED_DATA) + "/cmp/cmp_b0001.xml")) GTEST_SKIP() << "no CMP data";
     const HalfScore tuned = scoreDefault(1, 60);
-    EXPECT_GE(tuned.h.f1(), 0.74);
+    EXPECT_GE(tuned.h.f1(), 0.75);
     EXPECT_GE(tuned.v.f1(), 0.74);
 }
 

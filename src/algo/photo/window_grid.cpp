@@ -444,6 +444,34 @@ std::vector<Line> latticeLines(std::vector<Line> lines, const std::vector<double
     return added;
 }
 
+// Rows: the first line must open a window band and the last one close it. A first line where the
+// band value falls means the image top itself sits on a "window" level (sky texture, a roof, a
+// cornice's ornament) and the line is no window's bottom; the same for a last line where it rises
+// (a shop band). On CMP 1-60 such end lines were 26 false against 10 right.
+void dropEndsOfWrongKind(std::vector<Line>& lines) {
+    if (lines.size() < 3) return;
+    if (lines.back().type > 0) lines.pop_back();
+    if (lines.front().type < 0) lines.erase(lines.begin());
+}
+
+// Rows: between two consecutive lines of the same kind (two window tops in a row) one of the other
+// kind is missing, usually because its edge was weaker than a sill's or a railing's nearby. Adds the
+// strongest edge at least minGap from both when it reaches `need` × the median edge at the lines.
+void fillBetweenSameKind(std::vector<Line>& lines, const std::vector<double>& edge, int minGap, double need) {
+    if (lines.size() < 3) return;
+    const double threshold = need * medianEdgeAt(lines, edge);
+    std::vector<Line> out;
+    for (std::size_t li = 0; li < lines.size(); ++li) {
+        out.push_back(lines[li]);
+        if (li + 1 >= lines.size() || lines[li].type != lines[li + 1].type) continue;
+        int best = -1;
+        for (int u = lines[li].pos + minGap; u <= lines[li + 1].pos - minGap; ++u)
+            if (best < 0 || edge[static_cast<std::size_t>(u)] > edge[static_cast<std::size_t>(best)]) best = u;
+        if (best >= 0 && edge[static_cast<std::size_t>(best)] >= threshold) out.push_back({best, -lines[li].type});
+    }
+    lines = std::move(out);
+}
+
 // Mirror symmetry of one chain's profile: the axis (in units, may be x.5) whose reflection
 // correlates best with the profile over the overlap (at least half the chain), and that correlation.
 std::pair<double, double> mirrorAxis(const double* z, int n) {
@@ -506,6 +534,8 @@ GridSplitParams forAxis(const GridSplitParams& p, bool horizontal) {
         q.clip = p.clipV;
         q.contrastWeight = 0.0;  // the column profiles have no contrast term
         q.finerLines = p.finerLinesV;
+        q.endKinds = p.endKindsV;
+        q.pairFill = p.pairFillV;
     }
     return q;
 }
@@ -760,6 +790,13 @@ std::vector<GridCandidate> gridSplit(const ImageRgb8& image, std::span<const Pix
             }
         }
     }
+    if (p.endKinds || p.pairFill > 0.0)
+        for (Built& b : built)
+            for (std::size_t ci = 0; ci < chains.size(); ++ci) {
+                const Chain& c = chains[ci];
+                if (p.endKinds) dropEndsOfWrongKind(b.lines[ci]);
+                if (p.pairFill > 0.0) fillBetweenSameKind(b.lines[ci], c.edge, static_cast<int>(std::ceil(p.minSegment * c.n)), p.pairFill);
+            }
     for (Built& b : built) {
         const LevelFit& f = *b.fit;
         const int k = b.cand.k;

@@ -19,7 +19,9 @@
 // differ in grey from the piers beside them, which is high in window rows and low in wall, shop
 // and sky bands. The row profile is clipped at a few robust SDs so a shop band or a cornice does
 // not take a level of its own. Columns: a candidate also takes the edge-supported lines of the
-// next finer level fit (window columns of two kinds).
+// next finer level fit (window columns of two kinds). Rows: the first line must open a window band
+// and the last close one, and between two lines of the same kind the missing one of the other kind
+// is added where an edge supports it.
 //
 // Several regions form one meta-image: the levels are fitted on the rows of all regions together
 // (same kind of row = same label everywhere), each region is its own Potts chain, and the pitch is
@@ -67,6 +69,8 @@ struct GridSplitParams {
     double clip = 1.25;             ///< profile clipped at ± this many robust SDs (median, MAD) before the level fit; 0 = off
     double contrastWeight = 0.4;    ///< rows only: weight of |grey in the window columns − grey of the piers| (needs crossMask)
     double finerLines = 0.0;        ///< take the next finer fit's lines with an edge of this × the median line edge (0 = off; auto k only)
+    bool endKinds = true;           ///< drop a first line that closes a band and a last line that opens one (at least 3 lines)
+    double pairFill = 0.5;          ///< between two lines of the same kind add the strongest edge ≥ this × the median line edge (0 = off)
     double minSymmetry = 0.5;       ///< mirror prior: correlation of the reflected profile needed
     double mirrorThreshold = 1.0;   ///< mirror prior: edge support to add a mirrored line, × median edge at the lines
     // Vertical lines (window columns) use their own weights: the columns' darkness is a much
@@ -78,6 +82,8 @@ struct GridSplitParams {
     bool crossMaskV = false;
     double clipV = 0.0;
     double finerLinesV = 0.7;
+    bool endKindsV = false;
+    double pairFillV = 0.0;
     bool mirror = true;             ///< mirror-symmetry prior (vertical lines only)
     int alternatives = 4;        ///< how many candidates to return at most (>= 1)
     int experiment = 0;          ///< research switch for the CMP evaluation (0 = the shipped method)
