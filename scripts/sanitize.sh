@@ -26,7 +26,9 @@ echo "sanitize: build $((built - start)) s"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=0}"
 export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$root/tests/sanitizer/lsan.supp:print_suppressions=0}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
-(cd "$build" && ctest --output-on-failure -j "$jobs" --timeout 1800)
+# The kill tests run a quarter of their kills here (tests/common/kill_harness.h): a sanitizer cannot
+# report from a SIGKILLed process, and the Release suite has already run them in full.
+(cd "$build" && FENESTRA_KILL_SHARE="${FENESTRA_KILL_SHARE:-0.25}" ctest --output-on-failure -j "$jobs" --timeout 1800)
 tested=$(date +%s)
 echo "sanitize: ctest under ASan+UBSan $((tested - built)) s"
 

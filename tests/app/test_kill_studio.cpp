@@ -108,7 +108,7 @@ TEST(KillSafety, StudioKilledDuringAutosaveKeepsTheLastAutosaveAndOffersIt) {
     int runs = 0, inside = 0, keptPrevious = 0, wroteNew = 0, absent = 0;
     // Under load a kill may land later in the write than aimed: keep going (bounded) until enough
     // kills landed inside it.
-    for (int i = 0; i < 40 && (runs < 16 || inside < 6 || wroteNew < 3); ++i) {
+    for (int i = 0; i < killBudget(40) && (runs < killBudget(16) || inside < killBudget(6) || wroteNew < killBudget(3)); ++i) {
         if (i % 4 == 3) {
             fs::remove(recovery);  // every fourth run is the session's first autosave
             prev = -1;
@@ -158,7 +158,7 @@ TEST(KillSafety, StudioKilledDuringAutosaveKeepsTheLastAutosaveAndOffersIt) {
     }
     std::cout << "studio autosave: " << runs << " kills, " << inside << " inside the write; recovery file afterwards: " << keptPrevious
               << " the previous autosave, " << wroteNew << " the new one, " << absent << " none (killed in the first autosave)\n";
-    EXPECT_GE(runs, 16);
-    EXPECT_GE(inside, 4) << "too few kills landed inside the autosave to say anything about it";
-    EXPECT_GE(wroteNew, 3);
+    EXPECT_GE(runs, killBudget(16));
+    EXPECT_GE(inside, killBudget(4)) << "too few kills landed inside the autosave to say anything about it";
+    EXPECT_GE(wroteNew, killBudget(3));
 }

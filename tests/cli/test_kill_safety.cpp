@@ -65,9 +65,15 @@ TEST(KillSafety, RunKilledAnywhereLeavesTheProjectBeforeOrAfter) {
 
     std::mt19937 rng(15);
     Tally t;
-    for (int i = 0; i < 40; ++i) {
+    const int aimed = killBudget(30), anywhere = killBudget(10);
+    int aimedRuns = 0, anywhereRuns = 0;
+    while (anywhereRuns < anywhere) {
+        // Aimed at the save: the first `aimed` runs, and more (up to 40) until enough kills landed
+        // inside it, since a loaded machine may wake this process after the write. Then anywhere.
+        const bool inWrite = aimedRuns < aimed || (t.insideWrite < killBudget(5) && aimedRuns < 40);
+        const int i = aimedRuns + anywhereRuns;
+        (inWrite ? aimedRuns : anywhereRuns)++;
         fs::copy_file(original, project, fs::copy_options::overwrite_existing);
-        const bool inWrite = i < 30;  // 30 kills aimed at the save, 10 anywhere in the run
         const long delay = static_cast<long>(rng() % static_cast<unsigned>(inWrite ? writeUs * 3 / 2 : 400'000));
         const KillResult r = runAndKill(argv, project, inWrite ? delay : -1, delay, dir.file("log.txt"));
         if (r.exitedFirst) continue;
@@ -82,8 +88,8 @@ TEST(KillSafety, RunKilledAnywhereLeavesTheProjectBeforeOrAfter) {
         for (const std::string& tmp : atomicTempFiles(project)) fs::remove(tmp);
     }
     std::cout << "run: " << t.str() << "\n";
-    EXPECT_GE(t.kills, 25);
-    EXPECT_GE(t.insideWrite, 5) << "too few kills landed inside the save to say anything about it";
+    EXPECT_GE(t.kills, killBudget(25));
+    EXPECT_GE(t.insideWrite, killBudget(5)) << "too few kills landed inside the save to say anything about it";
 }
 
 TEST(KillSafety, ConvertAndExportOutputsAreCompleteOrAbsent) {
@@ -121,7 +127,7 @@ TEST(KillSafety, ConvertAndExportOutputsAreCompleteOrAbsent) {
         Tally t;
         // Under load (ctest -j, CI) a process may finish before its kill lands: keep killing, within a
         // bound, until enough kills landed, so the counts below do not depend on the machine's load.
-        for (int i = 0; i < 64 && (t.kills < 12 || t.insideWrite < 6); ++i) {
+        for (int i = 0; i < killBudget(64) && (t.kills < killBudget(12) || t.insideWrite < killBudget(6)); ++i) {
             fs::remove_all(dir.file("out"));
             fs::create_directories(dir.file("out"));
             const long delay = static_cast<long>(rng() % static_cast<unsigned>(writeUs * 3 / 2));
@@ -140,8 +146,8 @@ TEST(KillSafety, ConvertAndExportOutputsAreCompleteOrAbsent) {
             }
         }
         std::cout << w.name << ": write ~" << writeUs << " us; " << t.str() << "\n";
-        EXPECT_GE(t.kills, 6) << w.name;
-        EXPECT_GE(t.insideWrite, 3) << w.name << ": too few kills inside the write";
+        EXPECT_GE(t.kills, killBudget(6)) << w.name;
+        EXPECT_GE(t.insideWrite, killBudget(3)) << w.name << ": too few kills inside the write";
     }
 }
 
@@ -162,7 +168,7 @@ TEST(KillSafety, EnhanceOutputsAreCompleteOrAbsent) {
     ASSERT_NE(reference.find("\"Window\""), std::string::npos) << "the detailed model has Window surfaces";
     std::mt19937 rng(11);
     Tally t;
-    for (int i = 0; i < 40 && (t.kills < 8 || t.insideWrite < 4); ++i) {
+    for (int i = 0; i < killBudget(40) && (t.kills < killBudget(8) || t.insideWrite < killBudget(4)); ++i) {
         fs::remove_all(dir.file("out"));
         fs::create_directories(dir.file("out"));
         const long delay = static_cast<long>(rng() % static_cast<unsigned>(writeUs * 3 / 2 + 1));
@@ -179,6 +185,6 @@ TEST(KillSafety, EnhanceOutputsAreCompleteOrAbsent) {
         ++t.fresh;
     }
     std::cout << "enhance: write ~" << writeUs << " us; " << t.str() << "\n";
-    EXPECT_GE(t.kills, 4);
-    EXPECT_GE(t.insideWrite, 2) << "too few kills inside the write";
+    EXPECT_GE(t.kills, killBudget(4));
+    EXPECT_GE(t.insideWrite, killBudget(2)) << "too few kills inside the write";
 }

@@ -13,13 +13,28 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <thread>
 #include <vector>
 
 namespace fenestra::test {
+
+/// `full` scaled by FENESTRA_KILL_SHARE (a fraction in (0, 1], default 1; anything else counts as
+/// 1), at least 1. The kill tests size their kill counts and the minimum counts they assert with
+/// it. The sanitized stage (scripts/sanitize.sh) runs a quarter: no sanitizer can report from a
+/// process killed with SIGKILL, so more kills there only repeat the Release suite's full check,
+/// at ~3 s per kill under ASan, while the recovery paths still run instrumented.
+inline int killBudget(int full) {
+    const char* env = std::getenv("FENESTRA_KILL_SHARE");
+    double share = env ? std::atof(env) : 1.0;
+    if (!(share > 0.0 && share <= 1.0)) share = 1.0;
+    return std::max(1, static_cast<int>(std::ceil(full * share)));
+}
 
 /// Starts `argv[0]` with `argv`, stdout/stderr to `logPath`. Returns the pid (-1 on failure).
 inline pid_t spawnProcess(const std::vector<std::string>& argv, const std::string& logPath) {
