@@ -25,5 +25,10 @@ add_executable(fenestra main.cpp)
 target_link_libraries(fenestra PRIVATE fenestra_studio CLI11::CLI11)
 fenestra_target_warnings(fenestra)
 fenestra_uses_io_modules(fenestra)
+# main.cpp only parses the command line (CLI11, header-only) and starts the studio: -O1 in
+# optimised builds, as the CLI's command files (src/cli/CMakeLists.txt).
+if(CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
+  target_compile_options(fenestra PRIVATE -O1)
+endif()
 # The scan viewer (scan_view.cpp, scan_actions.cpp) reads point clouds and meshes.
 target_link_libraries(fenestra_studio PUBLIC fenestra_io)
