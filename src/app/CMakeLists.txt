@@ -26,8 +26,10 @@ target_link_libraries(fenestra PRIVATE fenestra_studio CLI11::CLI11)
 fenestra_target_warnings(fenestra)
 fenestra_uses_io_modules(fenestra)
 # main.cpp only parses the command line (CLI11, header-only) and starts the studio: -O1 in
-# optimised builds, as the CLI's command files (src/cli/CMakeLists.txt).
-if(CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
+# optimised builds, -O0 in the sanitized one, as the CLI's command files (src/cli/CMakeLists.txt).
+if(FENESTRA_SANITIZE)
+  target_compile_options(fenestra PRIVATE -O0)
+elseif(CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
   target_compile_options(fenestra PRIVATE -O1)
 endif()
 # The scan viewer (scan_view.cpp, scan_actions.cpp) reads point clouds and meshes.
