@@ -194,8 +194,8 @@ TEST(EnhanceEvidence, BundledSampleRowsImplyTheHiddenWindowsAndNothingElse) {
 // up to the wall's top. The column lines come from the pitch of the seen columns (a blank ground floor lends
 // none, a shadow's margin counts as unseen), every row implies its hidden windows, and a hidden column that
 // reaches the top is wall, not sky, where the row was scanned on both sides. Before: 1 of 9 column lines,
-// 20 placements, 15 right. The one phantom left is a trunk's shadow in the blank ground floor, which takes
-// the small template.
+// 20 placements, 15 right. A trunk's shadow in the blank ground floor took the small template (1 off) until
+// its box ran on to the ground like a door's (0.6 × 2.3 m: no template within the AE limit).
 TEST(EnhanceEvidence, TallGroundFloorUnderDenseTreesKeepsEveryColumn) {
     const synth::SynthOutput sc = scanOf(synth::tallGroundFloorBuilding(), synth::OccluderPreset::Paper, 0.4, 200000, 7);
     const nlohmann::json truth = nlohmann::json::parse(sc.truthJson);
@@ -222,7 +222,7 @@ TEST(EnhanceEvidence, TallGroundFloorUnderDenseTreesKeepsEveryColumn) {
     EXPECT_LE(rc, 0.05);
     EXPECT_EQ(elementsAloneInTiles(w.grid, windows), 50);
     EXPECT_EQ(s.right, 50);
-    EXPECT_LE(s.off, 1);
+    EXPECT_EQ(s.off, 0);
 }
 
 // The gabled shop street with a quarter of the wall hidden (crowns over both steps of the outline, so one
@@ -232,9 +232,10 @@ TEST(EnhanceEvidence, TallGroundFloorUnderDenseTreesKeepsEveryColumn) {
 // tile of the shop band got a window (6 off on seed 16); (2) a column line 2 cm left of the step above the
 // left house or the set-back put a sliver of the gable's wall inside the next tile, whose sky then counted
 // as wall above a hidden tile (3 off on seed 5). Now an opening whose outline continues into the hull band
-// is no evidence, and wall above a tile is looked for over its middle half. What stays off: the two end
-// doors themselves, fitted as they are seen (window template, 0.9 m high): doors reaching the ground get
-// no door template yet.
+// is no evidence, and wall above a tile is looked for over its middle half. And the end doors themselves
+// took the window template at 0.9-2.5 m (2 off on seed 16): a cut opening's box now runs on down to the
+// wall's bottom edge, whose edge closes its cluster, and a row's doors and shop windows get a line each in
+// the layout regularisation, so both doors take the door template within 0.1 m.
 TEST(EnhanceEvidence, GabledShopsUnderTreesNoWindowInTheShopBandOrTheSky) {
     const std::vector<CodedPlanarMesh> ts{rectangleTemplate("window", 1.2, 1.6, {kRecess}), rectangleTemplate("shop", 2.2, 2.4, {kRecess}),
                                           rectangleTemplate("door", 1.2, 2.5, {kRecess})};
@@ -242,7 +243,7 @@ TEST(EnhanceEvidence, GabledShopsUnderTreesNoWindowInTheShopBandOrTheSky) {
         std::uint64_t seed;
         int right, off;
     };
-    for (const Case c : {Case{5, 15, 0}, Case{16, 15, 2}}) {
+    for (const Case c : {Case{5, 15, 0}, Case{16, 17, 0}}) {
         const synth::SynthOutput sc = scanOf(synth::gabledShopsBuilding(), synth::OccluderPreset::Paper, 0.25, 200000, c.seed);
         const nlohmann::json truth = nlohmann::json::parse(sc.truthJson);
         const EnhanceResult r = runEnhance(sc.scan.cloud, sc.coarse, ts, EnhanceParams{});

@@ -47,6 +47,22 @@ double segmentDistance(const glm::dvec2& p, const glm::dvec2& a, const glm::dvec
     return glm::length(p - (a + t * ab));
 }
 
+// The points of the hull band (boundary points the hull-distance rule dropped, at least alpha inside
+// the hull) that continue opening o's outline towards the hull: within alpha of its sides and up to
+// d + alpha beyond its ends, or the other way round. Three or more: o was cut by the rule (a door down to
+// the ground), its extent is not known from the kept boundary.
+std::vector<glm::dvec2> hullBandContinuation(const Opening2D& o, const std::vector<glm::dvec2>& band, double alpha, double d) {
+    const double a = alpha, da = d + alpha;
+    std::vector<glm::dvec2> run;
+    for (const glm::dvec2& q : band) {
+        const bool inX = q.x >= o.x0 - a && q.x <= o.x1 + a, inY = q.y >= o.y0 - a && q.y <= o.y1 + a;
+        const bool beyondY = (q.y >= o.y0 - da && q.y < o.y0) || (q.y > o.y1 && q.y <= o.y1 + da);
+        const bool beyondX = (q.x >= o.x0 - da && q.x < o.x0) || (q.x > o.x1 && q.x <= o.x1 + da);
+        if ((inX && beyondY) || (inY && beyondX)) run.push_back(q);
+    }
+    return run.size() >= 3 ? run : std::vector<glm::dvec2>{};
+}
+
 // Occupancy grid of one floor band: cell intensity = number of points (Section 4.2.2).
 struct FloorGrid {
     int cols = 0, rows = 0;
@@ -827,16 +843,7 @@ static void splitRegion(const std::vector<glm::dvec2>& points, double width, dou
         // (a door or shop window down to the ground, an opening under the roof edge): its extent is not
         // known, so it is no evidence of a window-like opening and no source to copy (gabled-shops: the
         // two end doors, cut at 0.58 m, passed as windows and the shop band got windows in every tile).
-        // Cut = an outline of the hull band (a dropped boundary point at least alpha inside the hull, so
-        // not the wall's own edge) continues the opening's box towards the hull: within alpha of its
-        // sides and d + alpha beyond its ends, or the other way round.
-        auto cutByHull = [&](const Opening2D& o) {
-            const double a = g.alpha, da = p.hullDistance + g.alpha;
-            return std::any_of(hullBand.begin(), hullBand.end(), [&](const glm::dvec2& q) {
-                return (q.x >= o.x0 - a && q.x <= o.x1 + a && q.y >= o.y0 - da && q.y <= o.y1 + da) ||
-                       (q.x >= o.x0 - da && q.x <= o.x1 + da && q.y >= o.y0 - a && q.y <= o.y1 + a);
-            });
-        };
+        auto cutByHull = [&](const Opening2D& o) { return !hullBandContinuation(o, hullBand, g.alpha, p.hullDistance).empty(); };
         for (FloorRow& f : before)
             f.openings.erase(std::remove_if(f.openings.begin(), f.openings.end(), cutByHull), f.openings.end());
         // Whether any point lies in [x0, x1) × [y0, y1).
@@ -1370,6 +1377,26 @@ FacadeGrid splitFacade(const std::vector<glm::dvec2>& points, double width, doub
     g.ms.boundary = msSince(t);
 
     splitRegions(points, width, height, p, g, comp, bigComp, ec, er, ecell, hull, hullBand);
+    // An opening cut by the hull rule (a door down to the ground) stopped d short of the hull: its box
+    // now reaches as far as its outline does (down to the wall's bottom edge when that reaches it), and
+    // those outline points are boundary again, so the fitting sees the door's whole height
+    // (gabled-shops: the end doors took the window template at 0.9-2.5 m; tall-ground: a trunk's shadow
+    // took the small one). Replication has already treated such openings as of unknown extent.
+    for (FloorRow& f : g.floors)
+        for (Opening2D& o : f.openings) {
+            if (o.replicated) continue;
+            // Downwards only: at the wall's top and sides the band also holds the noisy outline of the wall
+            // itself (the typed building at sigma 0.1: a top-floor window's box ran up to the wall's top).
+            std::vector<glm::dvec2> run = hullBandContinuation(o, hullBand, g.alpha, p.hullDistance);
+            run.erase(std::remove_if(run.begin(), run.end(), [&](const glm::dvec2& q) { return q.y >= o.y0 || q.x < o.x0 - g.alpha || q.x > o.x1 + g.alpha; }),
+                      run.end());
+            if (run.size() < 3) continue;
+            for (const glm::dvec2& q : run) o.y0 = std::max(f.bottom, std::min(o.y0, q.y));
+            // Its outline ran down through the band to the wall's own edge (within 2 alpha of the bottom: a
+            // door's sides do; a sill just under d only dips into the band, the typed building's tall windows).
+            if (f.bottom <= 0.0 && o.y0 - f.bottom <= 2.0 * g.alpha) o.y0 = f.bottom;
+            g.boundary.insert(g.boundary.end(), run.begin(), run.end());
+        }
     return g;
 }
 

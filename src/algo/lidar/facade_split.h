@@ -91,7 +91,9 @@ struct SplitParams {
     bool blankBottomLine = true;
 };
 
-/// A detected opening (window or door) of a tile: the bounding box of the tile's boundary cluster.
+/// A detected opening (window or door) of a tile: the bounding box of the tile's boundary cluster,
+/// reaching on as far as its outline does where the hull-distance rule cut it (down to the wall's
+/// bottom edge, y = 0, for a door to the ground).
 struct Opening2D {
     double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
     bool replicated = false;  // copied from the confident floor (or implied by its row / column)

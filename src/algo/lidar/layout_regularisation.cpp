@@ -104,7 +104,12 @@ RegularisationResult regulariseLayout(const FacadeGrid& grid, const std::vector<
         // A column is a tile index within its region (issue 11): region r's column c is key r·1000 + c,
         // so columns of different gables are never pulled onto one line.
         byColumn[grid.floors[static_cast<std::size_t>(tp.floor)].region * 1000 + tp.column].push_back(i);
-        byRow[tp.floor].push_back(i);
+        // Elements standing on the wall's bottom edge (doors to the ground; facade_split extends a door's
+        // box to it) get a row line of their own (issue 11): one line for a shop front's doors and its shop
+        // windows on a sill moved each 0.2-0.3 m. Key 100000 + floor: never consecutive with a window row.
+        const auto hb = templates[static_cast<std::size_t>(tp.templateIndex)].holeBounds();
+        const bool standing = tp.y + hb.y0 <= 0.15;
+        byRow[(standing ? 100000 : 0) + tp.floor].push_back(i);
     }
     if (byColumn.empty()) return r;
 
@@ -139,13 +144,13 @@ RegularisationResult regulariseLayout(const FacadeGrid& grid, const std::vector<
         if (grid.width > 2.0 * h) sx.lines[k] = std::clamp(sx.lines[k], h, grid.width - h);
     }
     for (std::size_t k = 0; k < sy.lines.size(); ++k) {
-        const FloorRow& f = grid.floors[static_cast<std::size_t>(ay.index[k])];
+        const FloorRow& f = grid.floors[static_cast<std::size_t>(ay.index[k] % 100000)];
         const double h = 0.5 * ay.size[k];
         if (f.top - f.bottom > 2.0 * h) sy.lines[k] = std::clamp(sy.lines[k], f.bottom + h, f.top - h);
     }
     r.columns = ax.index;
     r.columnLines = sx.lines;
-    r.rows = ay.index;
+    for (int key : ay.index) r.rows.push_back(key % 100000);
     r.rowLines = sy.lines;
     r.columnSpacingEqual = sx.constrained;
     r.rowSpacingEqual = sy.constrained;

@@ -7,7 +7,9 @@
 // (and the same for rows with heights h_j) — clamped to the façade bounds, and snaps every placement
 // onto its grid node (x*_i, y*_j). Only placements on Regular floors take part (ground and top floors
 // have their own columns); w_i / h_j are the median hole-box sizes of the templates in column i /
-// row j.
+// row j. Elements standing on the wall's bottom edge (hole within 0.15 m of y = 0: doors to the ground)
+// form a row of their own on their floor (issue 11: one line for a shop front's doors and its shop windows
+// on a sill moved each 0.2-0.3 m); columns are per region. `rows` may then name a floor twice.
 //
 // Deviation: a façade whose gaps are really unequal (a wider shop bay) would be forced regular; when
 // the unconstrained solution's gaps differ by more than `maxGapSpread` metres, the equal-spacing

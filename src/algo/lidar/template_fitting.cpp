@@ -274,7 +274,12 @@ std::vector<TemplatePlacement> fitTemplates(const FacadeGrid& grid, const std::v
         int chosen = -1, group = -1;
     };
     auto fitCell = [&](int fi, int column, const Opening2D& o) {
-        const std::vector<glm::dvec2> pts = clusterPoints(grid, o, params.clusterMargin);
+        std::vector<glm::dvec2> pts = clusterPoints(grid, o, params.clusterMargin);
+        // An opening down to the wall's bottom edge (facade_split extends a door's box to it): its bottom
+        // edge is the wall's, where no wall point can outline it. Without it the cluster's centroid and
+        // box sat 0.2-0.3 m up and the door template was placed that high.
+        if (o.y0 <= 0.0 && pts.size() >= 8)
+            for (double x = o.x0; x <= o.x1; x += spacing) pts.push_back({x, 0.0});
         const Box2 box = clusterBox(pts, o, params.boxQuantile);
         Cell c;
         c.floor = fi;
@@ -330,6 +335,9 @@ std::vector<TemplatePlacement> fitTemplates(const FacadeGrid& grid, const std::v
                 const Box2 &a = cells[i].box, &b = cells[j].box;
                 if (std::abs((a.x1 - a.x0) - (b.x1 - b.x0)) > st || std::abs((a.y1 - a.y0) - (b.y1 - b.y0)) > st) continue;
                 if (params.choice == TemplateChoice::ColumnGroups && std::abs(0.5 * (a.x0 + a.x1) - 0.5 * (b.x0 + b.x1)) > ct) continue;
+                // A door to the ground (its box from the wall's bottom edge) is no equal of an element on a
+                // sill, however alike the boxes (gabled-shops: part-hidden shop windows took the door template).
+                if ((cells[i].opening->y0 <= 0.0) != (cells[j].opening->y0 <= 0.0)) continue;
                 parent[static_cast<std::size_t>(root(static_cast<int>(i)))] = root(static_cast<int>(j));
             }
         std::vector<int> groupOfRoot(cells.size(), -1);

@@ -107,7 +107,8 @@ struct FitScore {
 };
 
 /// Fits every opening of `grid` (floors[].openings). Openings that were not replicated are fitted
-/// against their cluster (and dropped when the best AE exceeds maxAlignmentError); replicated ones (occluded floors or tiles) take the placement of the
+/// against their cluster (and dropped when the best AE exceeds maxAlignmentError; an opening whose box
+/// starts at the wall's bottom edge, y0 <= 0, a door to the ground, has its bottom edge there); replicated ones (occluded floors or tiles) take the placement of the
 /// confident floor's opening in the same column, translated by the difference of the opening
 /// centres (fitted directly when there is none). Tiles without an opening get nothing. Sorted by
 /// (floor, column). Throws InvalidArgumentError for no templates, an invalid template (validate),
