@@ -63,10 +63,17 @@ TEST_F(CliEffort, EveryModeMatchesAllWindowsAndCoherenceSavesOperations) {
     // cb-manual: the 8 floor cuts, 4 selection clicks + the sync-group, one floor's 12 window sides.
     EXPECT_EQ(cbManual["split_ops"], 8 + 12) << cbManual.dump();
     EXPECT_EQ(cbManual["selection_ops"], 4 + 1) << cbManual.dump();
-    // cb-interactive: 2 automatic splits + 1 cluster selection, then the corrections the automatic
-    // lines need (measured 09:30 UTC: 12 moves and splits, 15 ops in all — 3.7x fewer than manual,
-    // short of the 5x goal; docs/modeling_effort.md). An auto-split that gets worse fails here.
-    EXPECT_LE(ops(cbInteractive), 15) << cbInteractive.dump();
+    // cb-interactive: the floors by one automatic split (accepted; nothing to select, the façade
+    // is already selected), the window floors by one cluster click, made a sync-group, one member
+    // clicked and its meta-image split automatically — every floor's columns at once, none to
+    // correct. What is left are the floor lines the automatic split puts 5-10 px off the window
+    // frames (8 move-line). Measured 2026-12-25: 10 split-ops + 3 selection-ops = 13, 4.3x fewer
+    // than manual (15 before the expert used sync-groups; docs/modeling_effort.md). An automatic
+    // split or an expert that gets worse fails here.
+    EXPECT_EQ(cbInteractive["selection_ops"], 3) << cbInteractive.dump();
+    EXPECT_LE(cbInteractive["split_ops"].get<int>(), 10) << cbInteractive.dump();
+    EXPECT_LE(ops(cbInteractive), 13) << cbInteractive.dump();
+    EXPECT_GE(double(ops(manual)) / ops(cbInteractive), 4.3) << cbInteractive.dump();
     EXPECT_LT(ops(cbInteractive), ops(cbManual)) << cbInteractive.dump();
     EXPECT_LT(ops(cbManual), ops(manual));
 }

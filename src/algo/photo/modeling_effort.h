@@ -13,12 +13,15 @@
 // Modes (three of the paper's five; EB-I needs an edge-based parser, CGA is cb-manual restricted
 // to identical elements):
 //   manual         — splits by hand only: floors, then each window's sides, then corrections;
-//   cb-manual      — adds selection, groups and sync-groups: the window floors form a sync-group,
-//                    one floor's window columns are split once for all floors;
-//   cb-interactive — adds the automatic split: floors by autosplit, the window floors selected by
-//                    cluster id, their columns by one autosplit of that meta-image.
-// Each mode ends with the same correction loop a person does by hand (split, move or remove lines
-// at the windows still wrong).
+//   cb-manual      — adds selection, groups and sync-groups: floors with the same window columns
+//                    form a sync-group, whose columns are split once for all of them;
+//   cb-interactive — adds the automatic split: floors by autosplit, accepted and repaired (a line
+//                    through a window moved or removed, missing lines split); floors that repeat
+//                    selected by cluster id into a sync-group whose meta-image is split once
+//                    automatically; the other floors by one autosplit of their selection.
+// Each mode ends with the same correction loop a person does by hand (split or move lines at the
+// windows still wrong); inside a sync-group a fix acts on every member when that leaves the
+// windows better than fixing the one floor (the person sees where the synced line would land).
 //
 // Coordinates: façade units = image pixels, origin top-left, y down.
 
@@ -63,7 +66,7 @@ const char* toString(EffortMode mode);
 struct EffortResult {
     EffortMode mode = EffortMode::Manual;
     int splitOps = 0, selectionOps = 0, attributeOps = 0;  ///< the document's OperationLog
-    int undoOps = 0;  ///< undos (cb-interactive undoes an automatic split that cuts through windows)
+    int undoOps = 0;  ///< undos (the expert repairs automatic splits instead of undoing them: 0)
     int shapes = 0;                                       ///< shapes in the final tree
     int windows = 0;                                      ///< truth windows above the ground floor
     int windowsMatched = 0;                               ///< windows that are their own leaf with IoU >= 0.8
