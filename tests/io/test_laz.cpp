@@ -537,3 +537,70 @@ TEST(LazDamage, UnknownCompressorAndBadItemsAreUnsupported) {
     EXPECT_NE(messageOf<ParseError>([&] { LazReader r(dir.file("sz.laz")); }).find("LASzip items cover 36 bytes per point, the header says 34"),
               std::string::npos);
 }
+
+namespace {
+
+// One VLR: the 54-byte header (reserved, user id, record id, payload length, description), then the payload.
+void appendVlr(std::vector<uint8_t>& area, const std::string& user, uint16_t record, const std::vector<uint8_t>& payload) {
+    std::vector<uint8_t> h(54, 0);
+    std::memcpy(h.data() + 2, user.data(), std::min<std::size_t>(user.size(), 16));
+    laz::storeLE<uint16_t>(h.data() + 18, record);
+    laz::storeLE<uint16_t>(h.data() + 20, static_cast<uint16_t>(payload.size()));
+    area.insert(area.end(), h.begin(), h.end());
+    area.insert(area.end(), payload.begin(), payload.end());
+}
+
+std::vector<uint8_t> geoKeys(const std::vector<std::array<uint16_t, 4>>& keys) {
+    std::vector<uint8_t> p(8 + 8 * keys.size(), 0);
+    laz::storeLE<uint16_t>(p.data(), 1);
+    laz::storeLE<uint16_t>(p.data() + 6, static_cast<uint16_t>(keys.size()));
+    for (std::size_t k = 0; k < keys.size(); ++k)
+        for (int f = 0; f < 4; ++f) laz::storeLE<uint16_t>(p.data() + 8 + 8 * k + 2 * f, keys[k][static_cast<std::size_t>(f)]);
+    return p;
+}
+
+}  // namespace
+
+TEST(LasVlrs, DeclaredEpsgReadsGeoKeysAndWkt) {
+    const uint64_t at = 375;  // the VLR area starts after a LAS 1.4 header
+    std::vector<uint8_t> area;
+    appendVlr(area, "LASF_Projection", 34735, geoKeys({{1024, 0, 1, 1}, {2048, 0, 1, 4258}, {3072, 0, 1, 28992}}));
+    std::vector<laz::VlrRef> vlrs = laz::parseVlrs(area.data(), area.size(), at, 1, "a.las");
+    ASSERT_EQ(vlrs.size(), 1u);
+    EXPECT_EQ(vlrs[0].userId, "LASF_Projection");
+    EXPECT_EQ(vlrs[0].payloadOffset, at + 54);
+    EXPECT_EQ(laz::declaredEpsg(vlrs, area.data(), at), 28992);  // the projected CRS over the geographic one
+
+    area.clear();
+    appendVlr(area, "LASF_Projection", 34735, geoKeys({{2048, 0, 1, 4258}, {3072, 34736, 1, 0}}));  // 3072 not inline
+    EXPECT_EQ(laz::declaredEpsg(laz::parseVlrs(area.data(), area.size(), at, 1, "b.las"), area.data(), at), 4258);
+
+    const std::string wkt = "COMPD_CS[\"Amersfoort / RD New + NAP height\",PROJCS[\"Amersfoort / RD New\",AUTHORITY[\"EPSG\",\"28992\"]],"
+                            "VERT_CS[\"NAP height\",AUTHORITY[\"EPSG\",\"5709\"]],AUTHORITY[\"EPSG\",\"7415\"]]";
+    appendVlr(area, "LASF_Projection", 2112, std::vector<uint8_t>(wkt.begin(), wkt.end()));
+    appendVlr(area, "other", 7, {1, 2, 3});
+    vlrs = laz::parseVlrs(area.data(), area.size(), at, 3, "c.las");
+    ASSERT_EQ(vlrs.size(), 3u);
+    EXPECT_EQ(laz::declaredEpsg(vlrs, area.data(), at), 7415);  // the WKT's outermost authority, after the GeoKeys
+
+    area.clear();
+    appendVlr(area, "LASF_Spec", 4, {});
+    EXPECT_EQ(laz::declaredEpsg(laz::parseVlrs(area.data(), area.size(), at, 1, "d.las"), area.data(), at), 0);
+}
+
+TEST(LasVlrs, AVlrRunningIntoThePointDataNamesFileAndByte) {
+    std::vector<uint8_t> area;
+    appendVlr(area, "LASF_Projection", 34735, geoKeys({{3072, 0, 1, 28992}}));
+    appendVlr(area, "LASF_Spec", 4, std::vector<uint8_t>(192, 0));
+    area.resize(area.size() - 10);  // the second record's payload is cut
+    try {
+        (void)laz::parseVlrs(area.data(), area.size(), 227, 2, "cut.las");
+        FAIL() << "no error";
+    } catch (const ParseError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("cut.las"), std::string::npos) << what;
+        EXPECT_NE(what.find("byte " + std::to_string(227 + 54 + 16)), std::string::npos) << what;  // where VLR 1 begins
+        EXPECT_NE(what.find("VLR 1 of 2"), std::string::npos) << what;
+    }
+    EXPECT_THROW((void)laz::parseVlrs(area.data(), area.size(), 227, 3, "cut.las"), ParseError);
+}

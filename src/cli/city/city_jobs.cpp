@@ -20,6 +20,7 @@
 #include <cstring>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <set>
@@ -98,43 +99,24 @@ int horizontalEpsg(int code) {
     return it == compound.end() ? code : it->second;
 }
 
-// The EPSG code a LAS/LAZ file declares (GeoTIFF ProjectedCSTypeGeoKey 3072 in the GeoKeyDirectory
-// VLR 34735, else the last EPSG AUTHORITY of an OGC WKT VLR 2112), 0 when none. Reads the header and
-// VLRs only.
+// The EPSG code a LAS/LAZ file's projection VLRs declare (laz::declaredEpsg), 0 when none or when
+// the header or VLRs do not parse. Reads the header and VLRs only.
 int lasEpsg(const std::string& path) {
-    FILE* f = std::fopen(path.c_str(), "rb");
-    if (!f) return 0;
-    auto u16 = [](const unsigned char* p) { return static_cast<unsigned>(p[0] | (p[1] << 8)); };
-    auto u32 = [](const unsigned char* p) { return static_cast<unsigned long>(p[0] | (p[1] << 8) | (p[2] << 16)) | (static_cast<unsigned long>(p[3]) << 24); };
-    unsigned char h[227];
-    int code = 0;
-    if (std::fread(h, 1, sizeof h, f) == sizeof h && std::string(reinterpret_cast<char*>(h), 4) == "LASF") {
-        const unsigned headerSize = u16(h + 94);
-        const unsigned long nVlr = u32(h + 100);
-        long pos = static_cast<long>(headerSize);
-        for (unsigned long i = 0; i < nVlr && i < 10000; ++i) {
-            unsigned char v[54];
-            if (std::fseek(f, pos, SEEK_SET) != 0 || std::fread(v, 1, sizeof v, f) != sizeof v) break;
-            const std::string user(reinterpret_cast<char*>(v + 2), strnlen(reinterpret_cast<char*>(v + 2), 16));
-            const unsigned record = u16(v + 18), length = u16(v + 20);
-            std::string payload(length, '\0');
-            if (std::fread(payload.data(), 1, length, f) != length) break;
-            if (user == "LASF_Projection" && record == 34735 && length >= 8) {
-                const auto* k = reinterpret_cast<const unsigned char*>(payload.data());
-                const unsigned nKeys = u16(k + 6);
-                for (unsigned j = 0; j < nKeys && 8 + 8 * (j + 1) <= length; ++j) {
-                    const unsigned char* e = k + 8 + 8 * j;
-                    if ((u16(e) == 3072 || (u16(e) == 2048 && code == 0)) && u16(e + 2) == 0) code = static_cast<int>(u16(e + 6));
-                }
-            } else if (user == "LASF_Projection" && record == 2112) {
-                const std::size_t at = payload.rfind("AUTHORITY[\"EPSG\",\"");
-                if (at != std::string::npos) code = std::atoi(payload.c_str() + at + 18);
-            }
-            pos += 54 + static_cast<long>(length);
-        }
+    std::ifstream in(path, std::ios::binary);
+    std::uint8_t h[375];  // the LAS 1.4 header; 1.0–1.3 headers are 227 bytes
+    in.read(reinterpret_cast<char*>(h), sizeof h);
+    try {
+        const laz::LasHeader las = laz::parseLasHeader(h, static_cast<std::size_t>(in.gcount()), path);
+        std::error_code ec;
+        if (las.pointOffset < las.headerSize || las.pointOffset > fs::file_size(path, ec) || ec) return 0;
+        std::vector<std::uint8_t> area(las.pointOffset - las.headerSize);
+        in.clear();
+        in.seekg(las.headerSize);
+        if (!in.read(reinterpret_cast<char*>(area.data()), static_cast<std::streamsize>(area.size()))) return 0;
+        return laz::declaredEpsg(laz::parseVlrs(area.data(), area.size(), las.headerSize, las.numVlrs, path), area.data(), las.headerSize);
+    } catch (const Error&) {
+        return 0;
     }
-    std::fclose(f);
-    return code;
 }
 
 // The bounding box a LAS/LAZ header states (parseLasHeader, the LAZ layer's own header reader), so
@@ -203,8 +185,8 @@ Manifest planCity(const PlanOptions& o) {
         // mixing the footprint into the solid would leave a face inside the volume).
         double best = -1.0;
         for (const std::string& part : model.withDescendants(id))
-            if (const CityObject* o = model.find(part))
-                for (const CityGeometry& g : o->geometries) best = std::max(best, g.lodValue());
+            if (const CityObject* piece = model.find(part))
+                for (const CityGeometry& g : piece->geometries) best = std::max(best, g.lodValue());
         coarse.push_back(cityObjectMesh(model, id, best));
         footprints.push_back(footprintOf(id, coarse.back()));
     }

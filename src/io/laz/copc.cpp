@@ -22,12 +22,6 @@ T ld(const uint8_t* p) {
     return v;
 }
 
-std::string fixedString(const uint8_t* p, std::size_t n) {
-    std::size_t len = 0;
-    while (len < n && p[len] != 0) ++len;
-    return std::string(reinterpret_cast<const char*>(p), len);
-}
-
 constexpr std::size_t kEntrySize = 32;  // VoxelKey (4 x int32), offset u64, byteSize i32, pointCount i32
 constexpr uint64_t kMaxPages = 1u << 20;  // a guard against hierarchies that reference themselves
 

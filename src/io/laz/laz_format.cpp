@@ -6,6 +6,7 @@
 
 #include "io/laz/laz_pointwise.h"
 
+#include <cstdlib>
 #include <cstring>
 
 namespace fenestra::laz {
@@ -115,6 +116,53 @@ LaszipVlr laszipVlrForFormat(int pdrf, uint16_t recordLength, uint32_t chunkSize
         if (extra) add(ItemType::Byte14, extra, 3);
     }
     return v;
+}
+
+std::vector<VlrRef> parseVlrs(const uint8_t* area, std::size_t size, uint64_t areaOffset, uint32_t count, const std::string& path) {
+    std::vector<VlrRef> out;
+    std::size_t pos = 0;
+    auto runsIntoPoints = [&](uint32_t v) {
+        return ParseError(path, "byte " + std::to_string(areaOffset + pos),
+                          "VLR " + std::to_string(v) + " of " + std::to_string(count) + " runs into the point data");
+    };
+    for (uint32_t v = 0; v < count; ++v) {
+        if (pos + 54 > size) throw runsIntoPoints(v);
+        const uint8_t* p = area + pos;
+        VlrRef ref;
+        ref.userId = fixedString(p + 2, 16);
+        ref.recordId = loadLE<uint16_t>(p + 18);
+        ref.payloadSize = loadLE<uint16_t>(p + 20);
+        ref.description = fixedString(p + 22, 32);
+        ref.payloadOffset = areaOffset + pos + 54;
+        if (pos + 54 + ref.payloadSize > size) throw runsIntoPoints(v);
+        pos += 54 + static_cast<std::size_t>(ref.payloadSize);
+        out.push_back(std::move(ref));
+    }
+    return out;
+}
+
+int declaredEpsg(const std::vector<VlrRef>& vlrs, const uint8_t* area, uint64_t areaOffset) {
+    int code = 0;
+    for (const VlrRef& v : vlrs) {
+        if (v.extended || v.userId != "LASF_Projection") continue;
+        const uint8_t* p = area + (v.payloadOffset - areaOffset);
+        const std::size_t n = static_cast<std::size_t>(v.payloadSize);
+        if (v.recordId == 34735 && n >= 8) {
+            // Header (version, revision, minor, key count), then 4 × u16 per key: id, location
+            // (0: the value is inline), count, value.
+            const unsigned keys = loadLE<uint16_t>(p + 6);
+            for (unsigned k = 0; k < keys && 8 + 8 * (k + 1) <= n; ++k) {
+                const uint8_t* e = p + 8 + 8 * k;
+                const uint16_t id = loadLE<uint16_t>(e), location = loadLE<uint16_t>(e + 2);
+                if (location == 0 && (id == 3072 || (id == 2048 && code == 0))) code = loadLE<uint16_t>(e + 6);
+            }
+        } else if (v.recordId == 2112) {
+            const std::string wkt(reinterpret_cast<const char*>(p), n);
+            const std::size_t at = wkt.rfind("AUTHORITY[\"EPSG\",\"");
+            if (at != std::string::npos) code = std::atoi(wkt.c_str() + at + 18);
+        }
+    }
+    return code;
 }
 
 LasHeader parseLasHeader(const uint8_t* d, std::size_t size, const std::string& path) {

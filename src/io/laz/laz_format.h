@@ -54,6 +54,12 @@ template <class T>
 inline void storeLE(uint8_t* p, T v) {
     std::memcpy(p, &v, sizeof(T));
 }
+/// A NUL-padded fixed-width text field (user ids, descriptions), without the padding.
+inline std::string fixedString(const uint8_t* p, std::size_t n) {
+    std::size_t len = 0;
+    while (len < n && p[len] != 0) ++len;
+    return std::string(reinterpret_cast<const char*>(p), len);
+}
 
 /// LASzip item types (the `type` of an item in the LASzip VLR).
 enum class ItemType : uint16_t {
@@ -144,6 +150,16 @@ struct VlrRef {
     uint64_t payloadSize = 0;
     bool extended = false;  // an EVLR (after the point data, 60-byte header)
 };
+
+/// The `count` VLRs in `area`, the `size` bytes between the LAS header and the point data, which
+/// start at file offset `areaOffset` (the header size). Throws ParseError naming `path` and the
+/// byte where a record runs into the point data.
+std::vector<VlrRef> parseVlrs(const uint8_t* area, std::size_t size, uint64_t areaOffset, uint32_t count, const std::string& path);
+
+/// The EPSG code the projection VLRs among `vlrs` (from parseVlrs over `area`) declare, 0 when
+/// none: user id "LASF_Projection", GeoKeyDirectory (record 34735) ProjectedCSTypeGeoKey 3072, else
+/// GeographicTypeGeoKey 2048; OGC WKT (record 2112) its last EPSG AUTHORITY. EVLRs are not read.
+int declaredEpsg(const std::vector<VlrRef>& vlrs, const uint8_t* area, uint64_t areaOffset);
 
 /// Thrown by chunk codecs on bytes that cannot be a valid chunk. `offsetInChunk` is the byte inside
 /// the chunk where the problem was noticed (for arithmetic-coded data: how far the decoder had read).

@@ -20,12 +20,6 @@
 namespace fenestra::laz {
 namespace {
 
-std::string fixedString(const uint8_t* p, std::size_t n) {
-    std::size_t len = 0;
-    while (len < n && p[len] != 0) ++len;
-    return std::string(reinterpret_cast<const char*>(p), len);
-}
-
 std::string byteAt(uint64_t offset) { return "byte " + std::to_string(offset); }
 
 // The most points a chunk of `bytes` compressed bytes can hold. 50 000 identical points take ~300
@@ -52,29 +46,13 @@ LazReader::LazReader(const std::string& path) : m_path(path) {
                                                   std::to_string(m_fileSize) + " bytes)");
         // VLRs lie between the header and the point data.
         const std::vector<uint8_t> vlrBytes = readBytes(m_header.headerSize, m_header.pointOffset - m_header.headerSize);
-        std::size_t pos = 0;
+        m_vlrs = parseVlrs(vlrBytes.data(), vlrBytes.size(), m_header.headerSize, m_header.numVlrs, path);
         bool haveLaszip = false;
-        for (uint32_t v = 0; v < m_header.numVlrs; ++v) {
-            if (pos + 54 > vlrBytes.size())
-                throw ParseError(path, byteAt(m_header.headerSize + pos), "VLR " + std::to_string(v) + " of " + std::to_string(m_header.numVlrs) +
-                                                                             " runs into the point data");
-            const uint8_t* p = vlrBytes.data() + pos;
-            VlrRef ref;
-            ref.userId = fixedString(p + 2, 16);
-            ref.recordId = loadLE<uint16_t>(p + 18);
-            ref.payloadSize = loadLE<uint16_t>(p + 20);
-            ref.description = fixedString(p + 22, 32);
-            ref.payloadOffset = m_header.headerSize + pos + 54;
-            if (pos + 54 + ref.payloadSize > vlrBytes.size())
-                throw ParseError(path, byteAt(m_header.headerSize + pos), "VLR " + std::to_string(v) + " of " + std::to_string(m_header.numVlrs) +
-                                                                             " runs into the point data");
+        for (const VlrRef& ref : m_vlrs)
             if (ref.userId == "laszip encoded" && ref.recordId == 22204) {
-                m_laszip = parseLaszipVlr(p + 54, ref.payloadSize, path, ref.payloadOffset);
+                m_laszip = parseLaszipVlr(vlrBytes.data() + (ref.payloadOffset - m_header.headerSize), ref.payloadSize, path, ref.payloadOffset);
                 haveLaszip = true;
             }
-            m_vlrs.push_back(std::move(ref));
-            pos += 54 + m_vlrs.back().payloadSize;
-        }
         if (!haveLaszip)
             throw UnsupportedError(path, "no LASzip VLR (user id 'laszip encoded', record 22204): not a LAZ file");
         if (m_laszip.recordLength() != m_header.recordLength)
