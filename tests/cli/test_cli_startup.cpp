@@ -1,4 +1,5 @@
-// What fenestra-cli maps at start-up (issue 10): no OpenCV imgcodecs/GDAL ever, libcitygml only
+// What fenestra-cli maps at start-up (issue 10): no OpenCV (nor GDAL, lapack, gfortran that it
+// brought) ever, libcitygml only
 // when a CityGML file is read (through the dlopen'ed module, io/citygml_io.h), and a clear error
 // when that module is missing. Uses the dynamic loader's own trace (LD_DEBUG=files).
 
@@ -43,7 +44,7 @@ void writeWallGml(const std::string& path) {
 
 }  // namespace
 
-TEST(CliStartup, InfoOnAPlyMapsNeitherLibcitygmlNorImgcodecs) {
+TEST(CliStartup, InfoOnAPlyMapsNeitherLibcitygmlNorOpenCv) {
     TempDir dir;
     writeSmallPly(dir.file("p.ply"));
     const auto r = runCli("info " + dir.file("p.ply") + " --json", "LD_DEBUG=files");
@@ -52,8 +53,10 @@ TEST(CliStartup, InfoOnAPlyMapsNeitherLibcitygmlNorImgcodecs) {
     EXPECT_NE(r.output.find("file=libc.so.6"), std::string::npos) << "LD_DEBUG trace missing: " << r.output.substr(0, 400);
     EXPECT_EQ(r.output.find("libcitygml"), std::string::npos);
     EXPECT_EQ(r.output.find("libfenestra_citygml"), std::string::npos);
-    EXPECT_EQ(r.output.find("libopencv_imgcodecs"), std::string::npos);
+    EXPECT_EQ(r.output.find("libopencv"), std::string::npos);
     EXPECT_EQ(r.output.find("libgdal"), std::string::npos);
+    EXPECT_EQ(r.output.find("liblapack"), std::string::npos);
+    EXPECT_EQ(r.output.find("libgfortran"), std::string::npos);
     EXPECT_EQ(r.output.find("libxerces"), std::string::npos);
 }
 
