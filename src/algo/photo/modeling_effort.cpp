@@ -266,6 +266,8 @@ private:
         int matched = 0;
         double iou = 0.0;
         bool better(const Outcome& o) const { return matched != o.matched ? matched > o.matched : iou > o.iou + 1e-9; }
+        /// No window fewer matched and more IoU in all.
+        bool beats(const Outcome& o) const { return matched >= o.matched && iou > o.iou + 1e-6; }
     };
     template <class Edit>
     std::optional<Outcome> foresee(Edit&& edit) {
@@ -280,24 +282,46 @@ private:
         return Outcome{e.matched, std::accumulate(e.iou.begin(), e.iou.end(), 0.0)};
     }
 
-    /// Moves line `index` of `n` to `at`, synchronized over `n`'s sync-group or alone, whichever
-    /// leaves more windows matched (ties: synchronized, one edit for every floor). False when
-    /// neither is possible without cutting another window.
-    bool moveLine(NodeId n, int index, SplitDirection d, double at, std::size_t except, std::optional<Outcome> mustBeat = std::nullopt) {
+    /// The better of editing `n` synchronized over its sync-group or alone (ties: synchronized, one
+    /// edit for every floor): the outcome and the group to activate; nullopt when the tool refuses
+    /// both. `allowed(g)` rules a scope out beforehand.
+    template <class Edit, class Allowed>
+    std::optional<std::pair<Outcome, GroupId>> bestScope(NodeId n, Edit&& edit, Allowed&& allowed) {
         std::vector<GroupId> options;
         if (const GroupId g = syncGroupOf(n); g != kNoGroup) options.push_back(g);
         options.push_back(kNoGroup);
-        std::optional<Outcome> best;
-        GroupId chosen = kNoGroup;
+        std::optional<std::pair<Outcome, GroupId>> best;
         for (GroupId g : options) {
-            // Other floors' windows may sit a little off this one's edge: the lookahead judges them.
-            if (crossesWindowIn(n, d, at, except, g, g == kNoGroup ? 0.0 : kInset)) continue;
-            const auto o = foresee([&](UndoStack& s) { moveSplitLine(s, n, index, at, SyncScope{g}); });
-            if (o && (!best || o->better(*best))) best = o, chosen = g;
+            if (!allowed(g)) continue;
+            const auto o = foresee([&](UndoStack& s) { edit(s, SyncScope{g}); });
+            if (o && (!best || o->better(best->first))) best = std::make_pair(*o, g);
         }
-        if (!best || (mustBeat && !(best->matched >= mustBeat->matched && best->iou > mustBeat->iou + 1e-6))) return false;
-        activate(chosen);
+        return best;
+    }
+
+    /// Moves line `index` of `n` to `at`, synchronized or alone (bestScope). False when neither is
+    /// possible without cutting another window. `mustBeat`: only when the result is better than
+    /// that; `inset`: a line this close to another window's edge (fraction of its extent) does
+    /// not cut it.
+    bool moveLine(NodeId n, int index, SplitDirection d, double at, std::size_t except, std::optional<Outcome> mustBeat = std::nullopt,
+                  double inset = 0.0) {
+        // Other floors' windows may sit a little off this one's edge: the lookahead judges them.
+        const auto best = bestScope(
+            n, [&](UndoStack& s, SyncScope scope) { moveSplitLine(s, n, index, at, scope); },
+            [&](GroupId g) { return !crossesWindowIn(n, d, at, except, g, g == kNoGroup ? inset : kInset); });
+        if (!best || (mustBeat && !best->first.beats(*mustBeat))) return false;
+        activate(best->second);
         return act("move-line", {path(n)}, {{"index", std::to_string(index)}, {"at", num(at)}});
+    }
+
+    /// Removes line `index` of `n` (its two sides merge; synchronized or alone, bestScope) when
+    /// that leaves the windows better than `current`.
+    bool removeLine(NodeId n, int index, const Outcome& current) {
+        const auto best = bestScope(
+            n, [&](UndoStack& s, SyncScope scope) { removeSplitLine(s, n, index, scope); }, [](GroupId) { return true; });
+        if (!best || !best->first.beats(current)) return false;
+        activate(best->second);
+        return act("remove-line", {path(n)}, {{"index", std::to_string(index)}});
     }
 
     /// Splits leaf `n` at `at`: synchronized over its sync-group unless splitting it alone leaves
@@ -576,11 +600,22 @@ private:
             if (moveLine(b->first, b->second, d, edge[side], i)) return true;
             if (rowEdge[side] != edge[side] && moveLine(b->first, b->second, d, rowEdge[side], i)) return true;
         }
+        const Evaluation now = evaluate();
+        const Outcome current{now.matched, std::accumulate(now.iou.begin(), now.iou.end(), 0.0)};
+        // A line through the window that cannot go to the edge without touching a neighbour: moved
+        // there anyway when it only grazes the neighbour (within a fifth of its extent), or removed,
+        // when that leaves the windows better.
+        for (int side = 0; side < 4; ++side) {
+            if (exceed[side] <= kTolerance) continue;
+            const auto b = boundary(leaf, side);
+            if (!b) continue;
+            const SplitDirection d = side < 2 ? SplitDirection::Horizontal : SplitDirection::Vertical;
+            if (moveLine(b->first, b->second, d, edge[side], i, current, kInset)) return true;
+            if (removeLine(b->first, b->second, current)) return true;
+        }
         // The leaf reaches beyond the window: its side may be a line that is simply off (a floor
         // line above the floor, a column line in the wall): moving it in fixes every leaf along
         // it — when that leaves no window worse off.
-        const Evaluation now = evaluate();
-        const Outcome current{now.matched, std::accumulate(now.iou.begin(), now.iou.end(), 0.0)};
         for (int side = 0; side < 4; ++side) {
             const double target = side < 2 ? rowEdge[side] : edge[side];
             const double beyond[4] = {target - R.y, R.bottom() - target, target - R.x, R.right() - target};
