@@ -13,7 +13,7 @@
 //   ./bench/bench_autosplit_cmp [--data DIR] [--only paper|improved|grid] [--tune] [key=value ...]
 // --tune scores CMP 1-60 only (what the parameters were chosen on).
 // key=value overrides GridSplitParams for research (lambda, kpen, maxk, smooth, snap, border,
-// lattice, mirror, clip, clipv, cmask, mdil, cw, finer, finerv, ends, endsv, fill, fillv, exp, k; see the parser). Prints one
+// lattice, mirror, clip, clipv, cmask, mdil, cw, finer, finerv, ends, endsv, fill, fillv, floorv, exp, k; see the parser). Prints one
 // row per method and split, and the median inside time per call. Research aids (grid, 1-60 only
 // where they show images): --draw DIR writes each image with its window boxes (green) and the
 // grid lines (red); CMP_EVAL_VERBOSE=1 prints per image the matches, lines and truth;
@@ -105,6 +105,7 @@ int main(int argc, char** argv) {
         else if (key == "endsv") gp.endKindsV = v != 0;
         else if (key == "fill") gp.pairFill = v;
         else if (key == "fillv") gp.pairFillV = v;
+        else if (key == "floorv") gp.floorRefineV = v;
         else if (key == "exp") gp.experiment = static_cast<int>(v);
         else if (key == "k") kForced = static_cast<int>(v);
         else { std::fprintf(stderr, "unknown key %s\n", key.c_str()); return 2; }

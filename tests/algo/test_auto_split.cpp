@@ -140,6 +140,29 @@ TEST(AutoSplitGrid, RanksAlternativesBestFirstAndTheBestIsTheResult) {
     for (const SplitAlternative& a : autoSplit(f.image, std::span(&whole, 1), SplitDirection::Horizontal, k3).alternatives) EXPECT_EQ(a.k, 3);
 }
 
+// The optional per-floor localisation of the columns (floorRefineV): the floors are split again as
+// a meta-image and every column line moves to their median; on a regular façade that is where the
+// whole-height split put it, so the window sides stay found, and on two regions each keeps its own.
+TEST(AutoSplitGrid, FloorRefinedColumnsKeepTheWindowSides) {
+    for (bool shadow : {false, true}) {
+        FacadeParams fp = noisyFacade();
+        fp.shadow = shadow;
+        const GeneratedFacade f = generateFacade(fp);
+        AutoSplitParams p = defaultAutoSplitParams(AutoSplitMode::Grid);
+        p.grid.floorRefineV = 0.02;
+        SCOPED_TRACE(shadow ? "with shadow" : "no shadow");
+        const PixelRect whole{0, 0, f.image.width, f.image.height};
+        const SplitResult v = autoSplit(f.image, std::span(&whole, 1), SplitDirection::Vertical, p);
+        expectEdgesWithin(v.regions[0].splits, f.columnEdges, 7);
+        const int half = f.image.width / 2;
+        const PixelRect two[] = {{0, 0, half, f.image.height}, {half, 0, f.image.width - half, f.image.height}};
+        const SplitResult m = autoSplit(f.image, std::span(two), SplitDirection::Vertical, p);
+        ASSERT_EQ(m.regions.size(), 2u);
+        for (int x : m.regions[0].splits) EXPECT_LT(x, half);
+        for (int x : m.regions[1].splits) EXPECT_GE(x, half);
+    }
+}
+
 TEST(AutoSplitGrid, KZeroIsOnlyForTheGridMode) {
     const GeneratedFacade f = generateFacade(noisyFacade());
     const PixelRect whole{0, 0, f.image.width, f.image.height};

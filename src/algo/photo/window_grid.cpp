@@ -21,6 +21,9 @@ struct Chain {
     std::vector<double> dark;   // per unit: minus the mean grey value (windows are mostly darker than the wall)
     std::vector<double> contrast;  // per unit (rows only): |mean grey inside the mask - outside|; 0 without a mask
     std::vector<double> edge;   // per boundary b (between unit b-1 and b; edge[0] = 0): mean |grey(b) - grey(b-1)| blurred along the units
+    // Columns without a mask, when the blur radii agree: the ROW profiles (band, dark) of the same
+    // passes, from which the window rows are found without reading the image again. Else empty.
+    std::vector<double> rowBand, rowDark;
 };
 
 // Box average of radius r over [i - r, i + r] clipped to [0, n), one row.
@@ -57,30 +60,39 @@ private:
 };
 
 // Rows averaged over [y - r, y + r] clipped to [0, H), one y after the other (a rolling sum:
-// row-major and vectorisable).
+// row-major and vectorisable). The 2r + 2 grey rows in the window are kept, so each row is
+// converted once (a row leaves the sum with exactly the values it entered with).
 class RollingRows {
 public:
-    RollingRows(const GreyRows& g, int r) : m_g(g), m_W(g.width()), m_H(g.height()), m_r(r), m_sum(static_cast<std::size_t>(m_W), 0.0f), m_tmp(static_cast<std::size_t>(m_W)), m_out(static_cast<std::size_t>(m_W)) {
-        for (int y = 0; y <= std::min(r, m_H - 1); ++y) add(y, 1.0f);
+    RollingRows(const GreyRows& g, int r)
+        : m_g(g), m_W(g.width()), m_H(g.height()), m_r(r), m_slots(std::min(2 * r + 2, m_H)),
+          m_sum(static_cast<std::size_t>(m_W), 0.0f), m_rows(static_cast<std::size_t>(m_slots) * static_cast<std::size_t>(m_W)),
+          m_out(static_cast<std::size_t>(m_W)) {
+        for (int y = 0; y <= std::min(r, m_H - 1); ++y) add(y);
     }
     // The blurred row y; call with y = 0, 1, 2, ... in order.
     const float* row(int y) {
         const int a = std::max(0, y - m_r), b = std::min(m_H - 1, y + m_r);
         const float inv = 1.0f / static_cast<float>(b - a + 1);
         for (int x = 0; x < m_W; ++x) m_out[static_cast<std::size_t>(x)] = m_sum[static_cast<std::size_t>(x)] * inv;
-        if (y + m_r + 1 < m_H) add(y + m_r + 1, 1.0f);
-        if (y - m_r >= 0) add(y - m_r, -1.0f);
+        if (y + m_r + 1 < m_H) add(y + m_r + 1);
+        if (y - m_r >= 0) {
+            const float* old = slot(y - m_r);
+            for (int x = 0; x < m_W; ++x) m_sum[static_cast<std::size_t>(x)] -= old[x];
+        }
         return m_out.data();
     }
 
 private:
-    void add(int y, float sign) {
-        m_g.row(y, m_tmp.data());
-        for (int x = 0; x < m_W; ++x) m_sum[static_cast<std::size_t>(x)] += sign * m_tmp[static_cast<std::size_t>(x)];
+    float* slot(int y) { return m_rows.data() + static_cast<std::size_t>(y % m_slots) * static_cast<std::size_t>(m_W); }
+    void add(int y) {
+        float* t = slot(y);
+        m_g.row(y, t);
+        for (int x = 0; x < m_W; ++x) m_sum[static_cast<std::size_t>(x)] += t[x];
     }
     const GreyRows& m_g;
-    int m_W, m_H, m_r;
-    std::vector<float> m_sum, m_tmp, m_out;
+    int m_W, m_H, m_r, m_slots;
+    std::vector<float> m_sum, m_rows, m_out;
 };
 
 // band: edges that run ACROSS several units (window sides, mullions for h), read after blurring
@@ -139,8 +151,20 @@ Chain regionProfiles(const ImageRgb8& image, const PixelRect& r, bool horizontal
     } else {
         // band[x] = sum_y w |C(y+1, x) - C(y, x)|, C = g blurred horizontally by rb (across the columns).
         std::vector<double> band(static_cast<std::size_t>(W), 0.0), edge(static_cast<std::size_t>(W), 0.0), dark(static_cast<std::size_t>(W), 0.0);
+        // The rows' band profile needs the image blurred vertically by bandBlur·H, which the edge
+        // pass below has when edgeBlur·H rounds to the same radius (the defaults).
+        const bool rows = !mask && needEdge && re == static_cast<int>(std::lround(p.bandBlur * H));
+        if (rows) {
+            c.rowBand.assign(static_cast<std::size_t>(H), 0.0);
+            c.rowDark.assign(static_cast<std::size_t>(H), 0.0);
+        }
         for (int y = 0; y < H; ++y) {
             g.row(y, src.data());
+            if (rows) {
+                double d = 0.0;
+                for (int x = 0; x < W; ++x) d += src[x];
+                c.rowDark[static_cast<std::size_t>(y)] = -d / W;
+            }
             blurRow(src.data(), cur.data(), W, rb);
             const float wy = w[static_cast<std::size_t>(y)];
             if (y > 0 && wy > 0.0f)
@@ -154,8 +178,14 @@ Chain regionProfiles(const ImageRgb8& image, const PixelRect& r, bool horizontal
         for (int y = 0; y < H && needEdge; ++y) {
             const float* row = vb.row(y);
             const float wy = w[static_cast<std::size_t>(y)];
+            double s = 0.0;
             if (wy > 0.0f)
-                for (int x = 1; x < W; ++x) edge[static_cast<std::size_t>(x)] += wy * std::abs(row[x] - row[x - 1]);
+                for (int x = 1; x < W; ++x) {
+                    const float d = std::abs(row[x] - row[x - 1]);
+                    edge[static_cast<std::size_t>(x)] += wy * d;
+                    s += d;
+                }
+            if (rows) c.rowBand[static_cast<std::size_t>(y)] = s / W;
         }
         for (int x = 0; x < W; ++x) {
             c.band[static_cast<std::size_t>(x)] = band[static_cast<std::size_t>(x)] * inv;
@@ -186,15 +216,32 @@ struct LevelFit {
     int changes = 0;
 };
 
-LevelFit fitLevels(const std::vector<double>& z, const std::vector<int>& chainLengths, int k, double lambda) {
+// `sortedZ`: z sorted, when the caller fits several k to the same profile (sorted here otherwise).
+LevelFit fitLevels(const std::vector<double>& z, const std::vector<int>& chainLengths, int k, double lambda,
+                   const std::vector<double>* sortedZ = nullptr, int rounds = 8) {
     LevelFit f;
     const std::size_t n = z.size();
-    std::vector<double> sorted = z;
-    std::sort(sorted.begin(), sorted.end());
+    if (k == 1) {
+        // One level: no label change can lower the energy, the level is the mean (what the rounds
+        // below converge to after two Potts solves).
+        f.labels.assign(n, 0);
+        double sum = 0.0;
+        for (double v : z) sum += v;
+        f.mu = {sum / static_cast<double>(n)};
+        for (double v : z) f.energy += (v - f.mu[0]) * (v - f.mu[0]);
+        return f;
+    }
+    std::vector<double> own;
+    if (!sortedZ) {
+        own = z;
+        std::sort(own.begin(), own.end());
+        sortedZ = &own;
+    }
+    const std::vector<double>& sorted = *sortedZ;
     f.mu.resize(static_cast<std::size_t>(k));
     for (int c = 0; c < k; ++c) f.mu[static_cast<std::size_t>(c)] = sorted[std::min(n - 1, static_cast<std::size_t>((c + 0.5) / k * n))];
     std::vector<double> cost(n * static_cast<std::size_t>(k));
-    for (int iter = 0; iter < 8; ++iter) {
+    for (int iter = 0; iter < rounds; ++iter) {
         for (std::size_t i = 0; i < n; ++i)
             for (int c = 0; c < k; ++c) {
                 const double d = z[i] - f.mu[static_cast<std::size_t>(c)];
@@ -547,12 +594,12 @@ struct Profiles {
     double lambda = 0.0;    // the Potts weight for these chains
 };
 
-Profiles bandProfiles(const ImageRgb8& image, std::span<const PixelRect> regions, bool horizontal, const GridSplitParams& p,
-                      const std::vector<std::vector<char>>& masks, bool needEdge = true) {
+// The standardised band profile of the chains (smoothed, detrended, with the darkness and contrast
+// terms, clipped) and the Potts weight for them.
+Profiles combineProfiles(std::vector<Chain> chains, const GridSplitParams& p) {
     Profiles pr;
     std::vector<double> dark, contrast;
-    for (std::size_t i = 0; i < regions.size(); ++i) {
-        Chain c = regionProfiles(image, regions[i], horizontal, p, masks.empty() ? nullptr : &masks[i], needEdge);
+    for (Chain& c : chains) {
         const int radius = std::max(0, static_cast<int>(std::lround(p.smoothFraction * c.n)));
         const std::vector<double> b = boxSmooth(c.band, radius);
         pr.z.insert(pr.z.end(), b.begin(), b.end());
@@ -623,13 +670,19 @@ Profiles bandProfiles(const ImageRgb8& image, std::span<const PixelRect> regions
     return pr;
 }
 
+Profiles bandProfiles(const ImageRgb8& image, std::span<const PixelRect> regions, bool horizontal, const GridSplitParams& p,
+                      const std::vector<std::vector<char>>& masks, bool needEdge = true) {
+    std::vector<Chain> chains;
+    for (std::size_t i = 0; i < regions.size(); ++i)
+        chains.push_back(regionProfiles(image, regions[i], horizontal, p, masks.empty() ? nullptr : &masks[i], needEdge));
+    return combineProfiles(std::move(chains), p);
+}
+
 // The window bands of the OTHER direction (two-level fit of its band profile) as a mask over the
 // units of each region: for horizontal lines, the window columns, so the row profiles are read
 // where the windows are and the piers between them do not dilute them. Empty masks (all ones) when
 // the bands cover too little or too much of a region to be windows.
-std::vector<std::vector<char>> windowMasks(const ImageRgb8& image, std::span<const PixelRect> regions, bool horizontal,
-                                           const GridSplitParams& p) {
-    const Profiles pr = bandProfiles(image, regions, horizontal, forAxis(p, horizontal), {}, false);
+std::vector<std::vector<char>> masksFromProfiles(const Profiles& pr, const GridSplitParams& p) {
     const LevelFit f = fitLevels(pr.z, pr.lengths, 2, pr.lambda);
     const int high = f.mu[1] > f.mu[0] ? 1 : 0;
     std::vector<std::vector<char>> masks;
@@ -654,10 +707,77 @@ std::vector<std::vector<char>> windowMasks(const ImageRgb8& image, std::span<con
     return masks;
 }
 
-}  // namespace
+std::vector<std::vector<char>> windowMasks(const ImageRgb8& image, std::span<const PixelRect> regions, bool horizontal,
+                                           const GridSplitParams& p) {
+    return masksFromProfiles(bandProfiles(image, regions, horizontal, forAxis(p, horizontal), {}, false), p);
+}
 
-std::vector<GridCandidate> gridSplit(const ImageRgb8& image, std::span<const PixelRect> regions, SplitDirection dir,
-                                     const GridSplitParams& params) {
+std::vector<GridCandidate> gridSplitWith(const ImageRgb8& image, std::span<const PixelRect> regions, SplitDirection dir,
+                                         const GridSplitParams& params, int levelRounds);
+
+// Columns: the window rows of each region (from the rows' profiles of the column pass when it has
+// them) as strips, split again together as one meta-image without the lattice and mirror priors,
+// so every floor places its own column lines. Per region, the lines of all its strips in chain
+// coordinates (regions with fewer than two strips get none).
+std::vector<std::vector<int>> floorColumnLines(const ImageRgb8& image, std::span<const PixelRect> regions, const std::vector<Chain>& chains,
+                                               const GridSplitParams& params) {
+    std::vector<std::vector<char>> rowMasks;
+    if (std::all_of(chains.begin(), chains.end(), [](const Chain& c) { return !c.rowBand.empty(); })) {
+        std::vector<Chain> rows;
+        for (std::size_t i = 0; i < chains.size(); ++i) {
+            Chain r;
+            r.start = regions[i].y;
+            r.n = regions[i].h;
+            r.L = regions[i].w;
+            r.band = chains[i].rowBand;
+            r.dark = chains[i].rowDark;
+            r.contrast.assign(static_cast<std::size_t>(r.n), 0.0);
+            rows.push_back(std::move(r));
+        }
+        rowMasks = masksFromProfiles(combineProfiles(std::move(rows), forAxis(params, true)), params);
+    } else {
+        rowMasks = windowMasks(image, regions, true, params);
+    }
+    // A window row lower than 3 % of the region is a sill or a cornice, not a floor.
+    constexpr double kMinFloor = 0.03;
+    std::vector<PixelRect> strips;
+    std::vector<std::size_t> owner;
+    for (std::size_t i = 0; i < regions.size(); ++i) {
+        const PixelRect& r = regions[i];
+        const std::vector<char>& m = rowMasks[i];
+        const int minH = std::max(3, static_cast<int>(std::lround(kMinFloor * r.h)));
+        std::vector<PixelRect> own;
+        for (int y = 0; y < r.h;) {
+            if (!m[static_cast<std::size_t>(y)]) {
+                ++y;
+                continue;
+            }
+            int e = y;
+            while (e < r.h && m[static_cast<std::size_t>(e)]) ++e;
+            if (e - y >= minH && e - y < r.h) own.push_back({r.x, r.y + y, r.w, e - y});
+            y = e;
+        }
+        if (own.size() < 2) continue;
+        strips.insert(strips.end(), own.begin(), own.end());
+        owner.insert(owner.end(), own.size(), i);
+    }
+    std::vector<std::vector<int>> out(regions.size());
+    if (strips.empty()) return out;
+    GridSplitParams sp = params;
+    sp.mirror = false;
+    sp.latticeV = false;
+    sp.floorRefineV = 0.0;
+    sp.alternatives = 1;
+    // Three rounds of the level fit instead of eight: the same F1 on CMP 1-60 (0.771) at half the
+    // cost of the floors' fit, whose chains together are several times the region's width.
+    const std::vector<GridCandidate> per = gridSplitWith(image, strips, SplitDirection::Vertical, sp, 3);
+    for (std::size_t s = 0; s < strips.size(); ++s)
+        for (int x : per.front().splits[s]) out[owner[s]].push_back(x - regions[owner[s]].x);
+    return out;
+}
+
+std::vector<GridCandidate> gridSplitWith(const ImageRgb8& image, std::span<const PixelRect> regions, SplitDirection dir,
+                                         const GridSplitParams& params, int levelRounds) {
     const bool horizontal = dir == SplitDirection::Horizontal;
     const GridSplitParams p = forAxis(params, horizontal);
     std::vector<std::vector<char>> masks;
@@ -670,6 +790,8 @@ std::vector<GridCandidate> gridSplit(const ImageRgb8& image, std::span<const Pix
     const double lambda = pr.lambda;
 
     std::vector<GridCandidate> out;
+    std::vector<double> sortedZ = z;
+    std::sort(sortedZ.begin(), sortedZ.end());
     const int kLo = p.k > 0 ? p.k : 1;
     const int kHi = p.k > 0 ? p.k : std::max(1, p.maxK);
     const Pitch pitch = p.lattice ? estimatePitch(z, lengths) : Pitch{};
@@ -693,7 +815,7 @@ std::vector<GridCandidate> gridSplit(const ImageRgb8& image, std::span<const Pix
     std::vector<Built> built;
     for (int k = kLo; k <= kHi; ++k) {
         if (static_cast<std::size_t>(k) > n) break;
-        auto fit = std::make_shared<LevelFit>(fitLevels(z, lengths, k, lambda));
+        auto fit = std::make_shared<LevelFit>(fitLevels(z, lengths, k, lambda, &sortedZ, levelRounds));
         if (p.minSegment > 0.0) mergeShortSegments(*fit, z, lengths, p.minSegment);
         const LevelFit& f = *fit;
         for (int variant = usable ? 0 : 1; variant < 2; ++variant) {
@@ -790,6 +912,29 @@ std::vector<GridCandidate> gridSplit(const ImageRgb8& image, std::span<const Pix
             }
         }
     }
+    if (!horizontal && params.floorRefineV > 0.0) {
+        // Per-line localisation by the floors: each column line moves to the median of the lines
+        // the floors placed within floorRefineV of it. One floor's casing or shutter, a balcony's
+        // end or the shop band pull the line of the whole façade only when most floors agree.
+        const std::vector<std::vector<int>> floors = floorColumnLines(image, regions, chains, params);
+        for (std::size_t ci = 0; ci < chains.size(); ++ci) {
+            if (floors[ci].empty()) continue;
+            const int R = std::max(1, static_cast<int>(std::lround(params.floorRefineV * chains[ci].n)));
+            for (Built& b : built) {
+                std::vector<Line>& lines = b.lines[ci];
+                for (Line& l : lines) {
+                    std::vector<int> near;
+                    for (int u : floors[ci])
+                        if (std::abs(u - l.pos) <= R) near.push_back(u);
+                    if (near.empty()) continue;
+                    std::nth_element(near.begin(), near.begin() + static_cast<long>(near.size() / 2), near.end());
+                    l.pos = near[near.size() / 2];
+                }
+                std::sort(lines.begin(), lines.end(), [](const Line& a, const Line& l2) { return a.pos < l2.pos; });
+                lines.erase(std::unique(lines.begin(), lines.end(), [](const Line& a, const Line& l2) { return a.pos == l2.pos; }), lines.end());
+            }
+        }
+    }
     if (p.endKinds || p.pairFill > 0.0)
         for (Built& b : built)
             for (std::size_t ci = 0; ci < chains.size(); ++ci) {
@@ -833,6 +978,13 @@ std::vector<GridCandidate> gridSplit(const ImageRgb8& image, std::span<const Pix
     out = std::move(distinct);
     if (static_cast<int>(out.size()) > std::max(1, p.alternatives)) out.resize(static_cast<std::size_t>(std::max(1, p.alternatives)));
     return out;
+}
+
+}  // namespace
+
+std::vector<GridCandidate> gridSplit(const ImageRgb8& image, std::span<const PixelRect> regions, SplitDirection dir,
+                                     const GridSplitParams& params) {
+    return gridSplitWith(image, regions, dir, params, 8);
 }
 
 }  // namespace fenestra

@@ -21,7 +21,9 @@
 // not take a level of its own. Columns: a candidate also takes the edge-supported lines of the
 // next finer level fit (window columns of two kinds). Rows: the first line must open a window band
 // and the last close one, and between two lines of the same kind the missing one of the other kind
-// is added where an edge supports it.
+// is added where an edge supports it. Columns, optional (off by default): the window rows are split
+// again (a meta-image of the floors, without the priors) and each column line moves to the median
+// of the floors' lines near it.
 //
 // Several regions form one meta-image: the levels are fitted on the rows of all regions together
 // (same kind of row = same label everywhere), each region is its own Potts chain, and the pitch is
@@ -84,6 +86,9 @@ struct GridSplitParams {
     double finerLinesV = 0.7;
     bool endKindsV = false;
     double pairFillV = 0.0;
+    /// Columns: move each line to the median of the floors' own lines within this fraction of the
+    /// width (0 = off). Research: 0.02 gains on CMP 1-60 and not on 61-120, at +2 ms (docs/autosplit.md).
+    double floorRefineV = 0.0;
     bool mirror = true;             ///< mirror-symmetry prior (vertical lines only)
     int alternatives = 4;        ///< how many candidates to return at most (>= 1)
     int experiment = 0;          ///< research switch for the CMP evaluation (0 = the shipped method)
