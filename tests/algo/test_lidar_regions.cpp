@@ -271,3 +271,49 @@ TEST(EnhanceEvidence, GabledShopsUnderTreesNoWindowInTheShopBandOrTheSky) {
         EXPECT_EQ(w.grid.floors[0].replicatedTiles, 0) << "seed " << c.seed << ": the shop band's visible part shows no window-like opening";
     }
 }
+
+// Column completion under a crown (tuning seeds 6 and 10 at 25 %): a window run on the confident floor that
+// ran on 1.2 m into a crown's shadow (the crown's outline beside the dropped boundary points) kept the
+// stretch beside it out of the pitch rule, so one line at 6.57 m stood for the two at 3 and 6 m (and none at
+// 9 m) on seed 6; on seed 10 a 0.2 m piece of a crown's outline lent by a donor floor stood between two
+// lines at 14.79 / 15.66 m for the one at 15 m, and two replicated windows on each side were 0.17-0.33 m off.
+// Now a run ending at an unseen stretch is the element's width from its far edge (or unseen as a whole when
+// it is narrower), taken only when the seen runs are then regular: every truth column line within 0.05 m.
+TEST(EnhanceEvidence, GabledShopsUnderTreesColumnLinesFromThePitchBesideACrown) {
+    const std::vector<CodedPlanarMesh> ts{rectangleTemplate("window", 1.2, 1.6, {kRecess}), rectangleTemplate("shop", 2.2, 2.4, {kRecess}),
+                                          rectangleTemplate("door", 1.2, 2.5, {kRecess})};
+    struct Case {
+        std::uint64_t seed;
+        int right, off;
+    };
+    for (const Case c : {Case{6, 14, 2}, Case{10, 15, 2}}) {
+        const synth::SynthOutput sc = scanOf(synth::gabledShopsBuilding(), synth::OccluderPreset::Paper, 0.25, 200000, c.seed);
+        const nlohmann::json truth = nlohmann::json::parse(sc.truthJson);
+        const EnhanceResult r = runEnhance(sc.scan.cloud, sc.coarse, ts, EnhanceParams{});
+        ASSERT_GE(r.split.walls.size(), 1u);
+        const WallResult& w = r.split.walls[0];
+        const auto& tw = truth["walls"][0];
+        const glm::dvec3 o = v3(tw["origin"]), u = v3(tw["u"]);
+        std::vector<double> tc;
+        for (double l : tw["columnLines"]) tc.push_back(glm::dot(o + l * u - (sc.scan.cloud.origin + w.wall.frame.origin), w.wall.frame.u));
+        int matched = 0;
+        const double rc = matchedLineRmsd(w.grid.columnLines, tc, matched);
+        double worst = 0;
+        for (double t : tc) {
+            double d = 1e9;
+            for (double l : w.grid.columnLines) d = std::min(d, std::abs(l - t));
+            worst = std::max(worst, d);
+        }
+        std::vector<Opening2D> all = truthBoxes(truth, 0, "windows", w.wall.frame, sc.scan.cloud.origin);
+        const std::vector<Opening2D> doors = truthBoxes(truth, 0, "doors", w.wall.frame, sc.scan.cloud.origin);
+        all.insert(all.end(), doors.begin(), doors.end());
+        const Score s = score(r.placements[0], ts, all);
+        std::printf("[ evidence ] gabled-shops 25 %% seed %llu: %zu column lines (%d of %zu matched, RMSD %.3f m, worst %.3f m), %d right, %d off\n",
+                    static_cast<unsigned long long>(c.seed), w.grid.columnLines.size(), matched, tc.size(), rc, worst, s.right, s.off);
+        EXPECT_EQ(w.grid.columnLines.size(), tc.size()) << "seed " << c.seed;
+        EXPECT_EQ(matched, static_cast<int>(tc.size())) << "seed " << c.seed;
+        EXPECT_LE(worst, 0.05) << "seed " << c.seed;
+        EXPECT_EQ(s.right, c.right) << "seed " << c.seed;
+        EXPECT_LE(s.off, c.off) << "seed " << c.seed;
+    }
+}

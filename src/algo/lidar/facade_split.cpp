@@ -709,38 +709,99 @@ static void splitRegion(const std::vector<glm::dvec2>& points, double width, dou
             {
                 struct Run {
                     std::size_t a, b;  // [a, b) samples of ones
+                    bool touchA, touchB;  // an unseen stretch just before a / at b
                 };
-                std::vector<Run> runs;
-                for (std::size_t i = 0; i < nx;) {
-                    if (!composite[i]) {
-                        ++i;
-                        continue;
+                auto runsOf = [&](const std::vector<std::uint8_t>& f, const std::vector<char>& unk) {
+                    std::vector<Run> all;  // interior runs only: one at the wall's end has no known extent
+                    for (std::size_t i = 0; i < nx;) {
+                        if (!f[i]) {
+                            ++i;
+                            continue;
+                        }
+                        std::size_t j = i;
+                        while (j < nx && f[j]) ++j;
+                        if (i > 0 && j < nx) all.push_back({i, j, unk[i - 1] != 0, unk[j] != 0});
+                        i = j;
                     }
-                    std::size_t j = i;
-                    while (j < nx && composite[j]) ++j;
-                    const bool touchesUnknown = (i > 0 && unknown[i - 1]) || (j < nx && unknown[j]);
-                    if (i > 0 && j < nx && !touchesUnknown) runs.push_back({i, j});
-                    i = j;
-                }
-                std::vector<double> widths;
-                for (const Run& r : runs) widths.push_back(static_cast<double>(r.b - r.a));
-                double pitch = std::numeric_limits<double>::max();
-                for (std::size_t k = 0; k + 1 < runs.size(); ++k)
-                    pitch = std::min(pitch, 0.5 * static_cast<double>(runs[k + 1].a + runs[k + 1].b - runs[k].a - runs[k].b));
+                    return all;
+                };
+                auto centre2 = [](const Run& r) { return static_cast<double>(r.a + r.b); };
                 // The pitch refined over all gaps (Σ gaps / Σ multiples); boundary-point extents are
                 // ragged by about α, so each gap must match its multiple within 10 % of the pitch.
-                bool regular = runs.size() >= 3;
-                if (regular) {
+                auto regularPitch = [&](const std::vector<Run>& rs, double& pitch) {
+                    if (rs.size() < 3) return false;
+                    pitch = std::numeric_limits<double>::max();
+                    for (std::size_t k = 0; k + 1 < rs.size(); ++k) pitch = std::min(pitch, 0.5 * (centre2(rs[k + 1]) - centre2(rs[k])));
                     double sumD = 0, sumM = 0;
-                    for (std::size_t k = 0; k + 1 < runs.size(); ++k) {
-                        const double d = 0.5 * static_cast<double>(runs[k + 1].a + runs[k + 1].b - runs[k].a - runs[k].b);
+                    for (std::size_t k = 0; k + 1 < rs.size(); ++k) {
+                        const double d = 0.5 * (centre2(rs[k + 1]) - centre2(rs[k]));
                         sumD += d;
                         sumM += std::round(d / pitch);
                     }
                     pitch = sumD / sumM;
-                    for (std::size_t k = 0; regular && k + 1 < runs.size(); ++k) {
-                        const double d = 0.5 * static_cast<double>(runs[k + 1].a + runs[k + 1].b - runs[k].a - runs[k].b);
-                        regular = std::round(d / pitch) >= 1 && std::abs(d - std::round(d / pitch) * pitch) <= 0.1 * pitch;
+                    for (std::size_t k = 0; k + 1 < rs.size(); ++k) {
+                        const double d = 0.5 * (centre2(rs[k + 1]) - centre2(rs[k]));
+                        if (std::round(d / pitch) < 1 || std::abs(d - std::round(d / pitch) * pitch) > 0.1 * pitch) return false;
+                    }
+                    return true;
+                };
+                std::vector<Run> runs;
+                for (const Run& r : runsOf(composite, unknown))
+                    if (!r.touchA && !r.touchB) runs.push_back(r);
+                std::vector<double> widths;
+                for (const Run& r : runs) widths.push_back(static_cast<double>(r.b - r.a));
+                double pitch = 0;
+                bool regular = regularPitch(runs, pitch);
+                // A run that ends at an unseen stretch ends where the shadow's ragged edge left boundary
+                // points (a crown's outline beside the dropped ones), not where an element ends: its far
+                // edge is the element's when it is at least an element wide (the element is the median
+                // run's width from there, the rest is unseen), else it is a part-hidden element or the
+                // crown's outline alone, and unseen as a whole. gabled-shops under crowns: a window run
+                // reaching 1.2 m into the shadow kept completion from the stretch beside it (one line at
+                // 6.57 m for two at 3 and 6 m), a 0.2 m piece of a crown's outline stood between two
+                // lines at 14.8 / 15.7 m for the one at 15.0 m. Taken only when the runs are then regular.
+                std::vector<double> ws = widths;
+                std::size_t wm = 0;
+                if (!ws.empty()) {
+                    std::nth_element(ws.begin(), ws.begin() + static_cast<long>(ws.size() / 2), ws.end());
+                    wm = static_cast<std::size_t>(ws[ws.size() / 2]);
+                }
+                const std::size_t tol = static_cast<std::size_t>(std::lround(2 * g.alpha / p.sampleStep));
+                // Only where the seen runs are one element each, all of a width (within 2α): runs of
+                // merged elements (NUIST building 2 split as one region: runs of 3-5 m) give no width.
+                const bool alike = ws.size() >= 2 && std::all_of(ws.begin(), ws.end(), [&](double x) { return std::abs(x - static_cast<double>(wm)) <= static_cast<double>(tol); });
+                if (alike) {
+                    std::vector<std::uint8_t> comp2 = composite;
+                    std::vector<char> unk2 = unknown;
+                    std::vector<Run> runs2;
+                    bool edited = false;
+                    for (const Run& r : runsOf(composite, unknown)) {
+                        if (!r.touchA && !r.touchB) {
+                            runs2.push_back(r);
+                            continue;
+                        }
+                        const std::size_t n = r.b - r.a;
+                        if (r.touchA != r.touchB && n + tol >= wm) {
+                            if (n <= wm + tol) {  // an element's width: its extent as seen
+                                runs2.push_back(r);
+                                continue;
+                            }
+                            const Run e = r.touchB ? Run{r.a, r.a + wm, false, true} : Run{r.b - wm, r.b, true, false};
+                            for (std::size_t i = r.a; i < r.b; ++i)
+                                if (i < e.a || i >= e.b) comp2[i] = 0, unk2[i] = 1;
+                            runs2.push_back(e);
+                        } else {
+                            for (std::size_t i = r.a; i < r.b; ++i) comp2[i] = 0, unk2[i] = 1;
+                        }
+                        edited = true;
+                    }
+                    double pitch2 = 0;
+                    if (edited && regularPitch(runs2, pitch2)) {
+                        composite = std::move(comp2);
+                        unknown = std::move(unk2);
+                        runs = std::move(runs2);
+                        pitch = pitch2;
+                        regular = changed = true;
                     }
                 }
                 if (regular) {
