@@ -57,7 +57,29 @@ std::vector<Opening2D> truthBoxes(const nlohmann::json& truth, int w, const char
     return out;
 }
 
+// The truth column lines of truth wall `w` (metres along its u) in our wall frame.
+std::vector<double> truthColumnLines(const nlohmann::json& truth, int w, const WallFrame2D& ours, const glm::dvec3& cloudOrigin) {
+    const auto& tw = truth["walls"][w];
+    const glm::dvec3 o = v3(tw["origin"]), u = v3(tw["u"]);
+    std::vector<double> out;
+    for (double l : tw["columnLines"]) out.push_back(glm::dot(o + l * u - (cloudOrigin + ours.origin), ours.u));
+    return out;
+}
+
+// Truth wall `w`'s windows and doors.
+std::vector<Opening2D> truthElements(const nlohmann::json& truth, int w, const WallFrame2D& ours, const glm::dvec3& cloudOrigin) {
+    std::vector<Opening2D> all = truthBoxes(truth, w, "windows", ours, cloudOrigin);
+    const std::vector<Opening2D> doors = truthBoxes(truth, w, "doors", ours, cloudOrigin);
+    all.insert(all.end(), doors.begin(), doors.end());
+    return all;
+}
+
 const FaceCode kRecess{SculptOp::Difference, 0.25, 0.0, SculptDirection::Into};
+
+// The gabled-shops street's three opening sizes (building_spec.cpp: windows, shop windows, doors).
+std::vector<CodedPlanarMesh> gabledShopsTemplates() {
+    return {rectangleTemplate("window", 1.2, 1.6, {kRecess}), rectangleTemplate("shop", 2.2, 2.4, {kRecess}), rectangleTemplate("door", 1.2, 2.5, {kRecess})};
+}
 
 // Placements of one wall against the truth boxes: right = every hole-box edge within 0.1 m of a not yet
 // matched truth box (matchPlacementsToBoxes; so of the right size: the sample's window and shop window
@@ -206,10 +228,7 @@ TEST(EnhanceEvidence, TallGroundFloorUnderDenseTreesKeepsEveryColumn) {
     const WallResult& w = r.split.walls[0];
     const std::vector<Opening2D> windows = truthBoxes(truth, 0, "windows", w.wall.frame, sc.scan.cloud.origin);
     ASSERT_EQ(windows.size(), 50u);
-    const auto& tw = truth["walls"][0];
-    const glm::dvec3 o = v3(tw["origin"]), u = v3(tw["u"]);
-    std::vector<double> tc;
-    for (double l : tw["columnLines"]) tc.push_back(glm::dot(o + l * u - (sc.scan.cloud.origin + w.wall.frame.origin), w.wall.frame.u));
+    const std::vector<double> tc = truthColumnLines(truth, 0, w.wall.frame, sc.scan.cloud.origin);
     int matchedColumns = 0;
     const double rc = matchedLineRmsd(w.grid.columnLines, tc, matchedColumns);
     const Score s = score(r.placements[0], ts, windows);
@@ -237,8 +256,7 @@ TEST(EnhanceEvidence, TallGroundFloorUnderDenseTreesKeepsEveryColumn) {
 // wall's bottom edge, whose edge closes its cluster, and a row's doors and shop windows get a line each in
 // the layout regularisation, so both doors take the door template within 0.1 m.
 TEST(EnhanceEvidence, GabledShopsUnderTreesNoWindowInTheShopBandOrTheSky) {
-    const std::vector<CodedPlanarMesh> ts{rectangleTemplate("window", 1.2, 1.6, {kRecess}), rectangleTemplate("shop", 2.2, 2.4, {kRecess}),
-                                          rectangleTemplate("door", 1.2, 2.5, {kRecess})};
+    const std::vector<CodedPlanarMesh> ts = gabledShopsTemplates();
     struct Case {
         std::uint64_t seed;
         int right, off;
@@ -249,9 +267,7 @@ TEST(EnhanceEvidence, GabledShopsUnderTreesNoWindowInTheShopBandOrTheSky) {
         const EnhanceResult r = runEnhance(sc.scan.cloud, sc.coarse, ts, EnhanceParams{});
         ASSERT_GE(r.split.walls.size(), 1u);
         const WallResult& w = r.split.walls[0];
-        std::vector<Opening2D> all = truthBoxes(truth, 0, "windows", w.wall.frame, sc.scan.cloud.origin);
-        const std::vector<Opening2D> doors = truthBoxes(truth, 0, "doors", w.wall.frame, sc.scan.cloud.origin);
-        all.insert(all.end(), doors.begin(), doors.end());
+        const std::vector<Opening2D> all = truthElements(truth, 0, w.wall.frame, sc.scan.cloud.origin);
         ASSERT_EQ(all.size(), 23u);
         const Score s = score(r.placements[0], ts, all);
         std::vector<TemplatePlacement> tp;
@@ -280,8 +296,7 @@ TEST(EnhanceEvidence, GabledShopsUnderTreesNoWindowInTheShopBandOrTheSky) {
 // Now a run ending at an unseen stretch is the element's width from its far edge (or unseen as a whole when
 // it is narrower), taken only when the seen runs are then regular: every truth column line within 0.05 m.
 TEST(EnhanceEvidence, GabledShopsUnderTreesColumnLinesFromThePitchBesideACrown) {
-    const std::vector<CodedPlanarMesh> ts{rectangleTemplate("window", 1.2, 1.6, {kRecess}), rectangleTemplate("shop", 2.2, 2.4, {kRecess}),
-                                          rectangleTemplate("door", 1.2, 2.5, {kRecess})};
+    const std::vector<CodedPlanarMesh> ts = gabledShopsTemplates();
     struct Case {
         std::uint64_t seed;
         int right, off;
@@ -292,10 +307,7 @@ TEST(EnhanceEvidence, GabledShopsUnderTreesColumnLinesFromThePitchBesideACrown) 
         const EnhanceResult r = runEnhance(sc.scan.cloud, sc.coarse, ts, EnhanceParams{});
         ASSERT_GE(r.split.walls.size(), 1u);
         const WallResult& w = r.split.walls[0];
-        const auto& tw = truth["walls"][0];
-        const glm::dvec3 o = v3(tw["origin"]), u = v3(tw["u"]);
-        std::vector<double> tc;
-        for (double l : tw["columnLines"]) tc.push_back(glm::dot(o + l * u - (sc.scan.cloud.origin + w.wall.frame.origin), w.wall.frame.u));
+        const std::vector<double> tc = truthColumnLines(truth, 0, w.wall.frame, sc.scan.cloud.origin);
         int matched = 0;
         const double rc = matchedLineRmsd(w.grid.columnLines, tc, matched);
         double worst = 0;
@@ -304,9 +316,7 @@ TEST(EnhanceEvidence, GabledShopsUnderTreesColumnLinesFromThePitchBesideACrown) 
             for (double l : w.grid.columnLines) d = std::min(d, std::abs(l - t));
             worst = std::max(worst, d);
         }
-        std::vector<Opening2D> all = truthBoxes(truth, 0, "windows", w.wall.frame, sc.scan.cloud.origin);
-        const std::vector<Opening2D> doors = truthBoxes(truth, 0, "doors", w.wall.frame, sc.scan.cloud.origin);
-        all.insert(all.end(), doors.begin(), doors.end());
+        const std::vector<Opening2D> all = truthElements(truth, 0, w.wall.frame, sc.scan.cloud.origin);
         const Score s = score(r.placements[0], ts, all);
         std::printf("[ evidence ] gabled-shops 25 %% seed %llu: %zu column lines (%d of %zu matched, RMSD %.3f m, worst %.3f m), %d right, %d off\n",
                     static_cast<unsigned long long>(c.seed), w.grid.columnLines.size(), matched, tc.size(), rc, worst, s.right, s.off);
