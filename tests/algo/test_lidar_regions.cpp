@@ -81,6 +81,25 @@ std::vector<CodedPlanarMesh> gabledShopsTemplates() {
     return {rectangleTemplate("window", 1.2, 1.6, {kRecess}), rectangleTemplate("shop", 2.2, 2.4, {kRecess}), rectangleTemplate("door", 1.2, 2.5, {kRecess})};
 }
 
+// enhance on the gabled-shops street scanned at `occlusion` (paper occluders, 200 k points) with those templates.
+struct EnhancedScan {
+    synth::SynthOutput scan;
+    nlohmann::json truth;
+    EnhanceResult result;
+};
+// A seed and the placements it gets right and off (what a test asserts).
+struct Case {
+    std::uint64_t seed;
+    int right, off;
+};
+
+EnhancedScan enhanceGabledShops(double occlusion, std::uint64_t seed, const std::vector<CodedPlanarMesh>& ts) {
+    EnhancedScan e{scanOf(synth::gabledShopsBuilding(), synth::OccluderPreset::Paper, occlusion, 200000, seed), {}, {}};
+    e.truth = nlohmann::json::parse(e.scan.truthJson);
+    e.result = runEnhance(e.scan.scan.cloud, e.scan.coarse, ts, EnhanceParams{});
+    return e;
+}
+
 // Placements of one wall against the truth boxes: right = every hole-box edge within 0.1 m of a not yet
 // matched truth box (matchPlacementsToBoxes; so of the right size: the sample's window and shop window
 // differ by 1.2 m in width); anything else is off (a phantom, a wrong template or position).
@@ -257,14 +276,11 @@ TEST(EnhanceEvidence, TallGroundFloorUnderDenseTreesKeepsEveryColumn) {
 // the layout regularisation, so both doors take the door template within 0.1 m.
 TEST(EnhanceEvidence, GabledShopsUnderTreesNoWindowInTheShopBandOrTheSky) {
     const std::vector<CodedPlanarMesh> ts = gabledShopsTemplates();
-    struct Case {
-        std::uint64_t seed;
-        int right, off;
-    };
     for (const Case c : {Case{5, 15, 0}, Case{16, 17, 0}}) {
-        const synth::SynthOutput sc = scanOf(synth::gabledShopsBuilding(), synth::OccluderPreset::Paper, 0.25, 200000, c.seed);
-        const nlohmann::json truth = nlohmann::json::parse(sc.truthJson);
-        const EnhanceResult r = runEnhance(sc.scan.cloud, sc.coarse, ts, EnhanceParams{});
+        const EnhancedScan e = enhanceGabledShops(0.25, c.seed, ts);
+        const synth::SynthOutput& sc = e.scan;
+        const nlohmann::json& truth = e.truth;
+        const EnhanceResult& r = e.result;
         ASSERT_GE(r.split.walls.size(), 1u);
         const WallResult& w = r.split.walls[0];
         const std::vector<Opening2D> all = truthElements(truth, 0, w.wall.frame, sc.scan.cloud.origin);
@@ -297,17 +313,11 @@ TEST(EnhanceEvidence, GabledShopsUnderTreesNoWindowInTheShopBandOrTheSky) {
 // it is narrower), taken only when the seen runs are then regular: every truth column line within 0.05 m.
 TEST(EnhanceEvidence, GabledShopsUnderTreesColumnLinesFromThePitchBesideACrown) {
     const std::vector<CodedPlanarMesh> ts = gabledShopsTemplates();
-    struct Case {
-        std::uint64_t seed;
-        int right, off;
-    };
     for (const Case c : {Case{6, 14, 2}, Case{10, 15, 2}}) {
-        const synth::SynthOutput sc = scanOf(synth::gabledShopsBuilding(), synth::OccluderPreset::Paper, 0.25, 200000, c.seed);
-        const nlohmann::json truth = nlohmann::json::parse(sc.truthJson);
-        const EnhanceResult r = runEnhance(sc.scan.cloud, sc.coarse, ts, EnhanceParams{});
-        ASSERT_GE(r.split.walls.size(), 1u);
-        const WallResult& w = r.split.walls[0];
-        const std::vector<double> tc = truthColumnLines(truth, 0, w.wall.frame, sc.scan.cloud.origin);
+        const EnhancedScan e = enhanceGabledShops(0.25, c.seed, ts);
+        ASSERT_GE(e.result.split.walls.size(), 1u);
+        const WallResult& w = e.result.split.walls[0];
+        const std::vector<double> tc = truthColumnLines(e.truth, 0, w.wall.frame, e.scan.scan.cloud.origin);
         int matched = 0;
         const double rc = matchedLineRmsd(w.grid.columnLines, tc, matched);
         double worst = 0;
@@ -316,14 +326,13 @@ TEST(EnhanceEvidence, GabledShopsUnderTreesColumnLinesFromThePitchBesideACrown) 
             for (double l : w.grid.columnLines) d = std::min(d, std::abs(l - t));
             worst = std::max(worst, d);
         }
-        const std::vector<Opening2D> all = truthElements(truth, 0, w.wall.frame, sc.scan.cloud.origin);
-        const Score s = score(r.placements[0], ts, all);
+        const Score s = score(e.result.placements[0], ts, truthElements(e.truth, 0, w.wall.frame, e.scan.scan.cloud.origin));
         std::printf("[ evidence ] gabled-shops 25 %% seed %llu: %zu column lines (%d of %zu matched, RMSD %.3f m, worst %.3f m), %d right, %d off\n",
                     static_cast<unsigned long long>(c.seed), w.grid.columnLines.size(), matched, tc.size(), rc, worst, s.right, s.off);
         EXPECT_EQ(w.grid.columnLines.size(), tc.size()) << "seed " << c.seed;
         EXPECT_EQ(matched, static_cast<int>(tc.size())) << "seed " << c.seed;
         EXPECT_LE(worst, 0.05) << "seed " << c.seed;
         EXPECT_EQ(s.right, c.right) << "seed " << c.seed;
-        EXPECT_LE(s.off, c.off) << "seed " << c.seed;
+        EXPECT_EQ(s.off, c.off) << "seed " << c.seed << " (the 2 left are replication and fitting, not column lines)";
     }
 }
