@@ -1,7 +1,9 @@
-# FENESTRA_SANITIZE: every target (ours, the tests, the apps) built with ASan + UBSan, any UBSan
-# report fatal, so a ctest run in such a build dir has zero reports or fails (scripts/test.sh runs
-# one in CI, docs/reliability.md). FENESTRA_FUZZ adds libFuzzer's coverage instrumentation to the
-# same objects, so one clang build serves both the sanitized suite and the fuzz_<format> targets.
+# FENESTRA_SANITIZE: every target of the product (libraries, modules, the apps) built with ASan +
+# UBSan, any UBSan report fatal, so a ctest run in such a build dir has zero reports or fails
+# (scripts/test.sh runs one in CI, docs/reliability.md). The test suites' own code is not
+# instrumented (tests/CMakeLists.txt): it drives the instrumented code it tests. FENESTRA_FUZZ adds
+# libFuzzer's coverage instrumentation to what a fuzz target can reach (model, io, the CityGML
+# module, the fuzz_<format> files), so one clang build serves the sanitized suite and the fuzzers.
 if(FENESTRA_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "FENESTRA_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
@@ -17,16 +19,25 @@ if(FENESTRA_SANITIZE)
   endif()
   add_compile_options(${_fenestra_sanitizers})
   add_link_options(${_fenestra_sanitizers})
-  if(FENESTRA_FUZZ)
-    add_compile_options(-fsanitize=fuzzer-no-link)
-  endif()
 endif()
 
 # Called once all targets exist (top-level CMakeLists.txt). clang links the sanitizer runtimes into
 # executables only; a shared module resolves them from the executable that opens it, so the
 # module's -Wl,--no-undefined (src/io/CMakeLists.txt) cannot hold in a sanitized clang build.
 function(fenestra_sanitize_fixups)
-  if(NOT FENESTRA_SANITIZE OR NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang" OR NOT TARGET fenestra_citygml)
+  if(NOT FENESTRA_SANITIZE OR NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    return()
+  endif()
+  # Coverage counters only where the fuzzers run: in algo's CGAL units they cost 60 % of the compile
+  # (sculpt_corefine_cgal, one core: 146 s with, 90 s without), and no fuzz target links algo.
+  if(FENESTRA_FUZZ)
+    foreach(target fenestra_model fenestra_io fenestra_citygml)
+      if(TARGET ${target})
+        target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
+      endif()
+    endforeach()
+  endif()
+  if(NOT TARGET fenestra_citygml)
     return()
   endif()
   get_target_property(_opts fenestra_citygml LINK_OPTIONS)

@@ -9,6 +9,7 @@ set(FENESTRA_FUZZ_TARGETS ply las laz pcd xyz obj off citygml cityjson citymodel
 foreach(format ${FENESTRA_FUZZ_TARGETS})
   add_executable(fuzz_${format} fuzz_${format}.cpp)
   target_link_libraries(fuzz_${format} PRIVATE fenestra_io fenestra_model)
+  target_compile_options(fuzz_${format} PRIVATE -fsanitize=fuzzer-no-link)
   target_link_options(fuzz_${format} PRIVATE -fsanitize=fuzzer)
   fenestra_target_warnings(fuzz_${format})
 endforeach()

@@ -9,9 +9,14 @@ set(FENESTRA_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Real
 # compile at -O1 in an optimised gcc build and at -O0 in the sanitized clang build, where most of a
 # test file's cost is instrumenting gtest's and nlohmann-json's templates (one test file, measured on
 # one core: gcc -O3 12.3 s, -O1 8.2 s; clang ASan -O1 16.3 s, -O0 7.2 s). CI builds the suites twice.
+# In the sanitized build the test code is not instrumented at all: the code under test is, and the
+# executables link the sanitizer runtimes, so every report from the libraries, the apps and the CLI
+# still fails its test (test_city_model.cpp at -O0: 8.8 s with ASan + UBSan + coverage, 5.2 s
+# without; 74 files). What is lost: a memory error in a test's own code, and the out-of-line copies
+# of header templates that the linker takes from a test object instead of a library's.
 function(fenestra_test_optimisation target)
   if(FENESTRA_SANITIZE)
-    target_compile_options(${target} PRIVATE -O0)
+    target_compile_options(${target} PRIVATE -O0 -fno-sanitize=all)
   elseif(CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
     target_compile_options(${target} PRIVATE -O1)
   endif()
