@@ -329,11 +329,10 @@ private:
     /// `mayCross`: the line may cut other windows of `n` (the last resort of fix()).
     bool splitLeaf(NodeId n, SplitDirection d, double at, std::size_t except, bool mayCross) {
         GroupId chosen = kNoGroup;
-        if (const GroupId g = syncGroupOf(n); g != kNoGroup && (mayCross || !crossesWindowIn(n, d, at, except, g, kInset))) {
-            const auto synced = foresee([&](UndoStack& s) { splitAt(s, n, d, at, SyncScope{g}); });
-            const auto alone = foresee([&](UndoStack& s) { splitAt(s, n, d, at, SyncScope{}); });
-            if (synced && (!alone || !alone->better(*synced))) chosen = g;
-        }
+        if (const GroupId g = syncGroupOf(n); g != kNoGroup && (mayCross || !crossesWindowIn(n, d, at, except, g, kInset)))
+            if (const auto best = bestScope(
+                    n, [&](UndoStack& s, SyncScope scope) { splitAt(s, n, d, at, scope); }, [](GroupId) { return true; }))
+                chosen = best->second;
         activate(chosen);
         return split(n, d, at);
     }
