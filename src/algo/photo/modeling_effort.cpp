@@ -269,6 +269,10 @@ private:
         /// No window fewer matched and more IoU in all.
         bool beats(const Outcome& o) const { return matched >= o.matched && iou > o.iou + 1e-6; }
     };
+    Outcome outcome() const {
+        const Evaluation e = evaluate();
+        return {e.matched, std::accumulate(e.iou.begin(), e.iou.end(), 0.0)};
+    }
     template <class Edit>
     std::optional<Outcome> foresee(Edit&& edit) {
         UndoStack& stack = m_session.undoStack();
@@ -277,9 +281,9 @@ private:
         } catch (const Error&) {
             return std::nullopt;
         }
-        const Evaluation e = evaluate();
+        const Outcome o = outcome();
         stack.undo();
-        return Outcome{e.matched, std::accumulate(e.iou.begin(), e.iou.end(), 0.0)};
+        return o;
     }
 
     /// The better of editing `n` synchronized over its sync-group or alone (ties: synchronized, one
@@ -599,8 +603,7 @@ private:
             if (moveLine(b->first, b->second, d, edge[side], i)) return true;
             if (rowEdge[side] != edge[side] && moveLine(b->first, b->second, d, rowEdge[side], i)) return true;
         }
-        const Evaluation now = evaluate();
-        const Outcome current{now.matched, std::accumulate(now.iou.begin(), now.iou.end(), 0.0)};
+        const Outcome current = outcome();
         // A line through the window that cannot go to the edge without touching a neighbour: moved
         // there anyway when it only grazes the neighbour (within a fifth of its extent), or removed,
         // when that leaves the windows better.
