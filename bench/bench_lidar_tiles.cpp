@@ -228,24 +228,39 @@ std::vector<double> truthLines(const nlohmann::json& truth, const WallResult& w,
     return lines;
 }
 
-void enhanceCase(const std::string& name, const PointCloud& cloud, const Mesh& coarse, const nlohmann::json& truth,
-                 const std::vector<CodedPlanarMesh>& ts, const SplitParams& sp, const char* mode) {
+// enhance on one scan, and wall 0's placements matched to its truth boxes (matchPlacementsToBoxes, 0.1 m).
+struct Enhanced {
+    EnhanceResult res;
+    std::vector<Box> boxes;
+    std::vector<TemplatePlacement> tps;
+    std::vector<int> match;  // per placement: its truth box, or -1 (off)
+};
+
+Enhanced enhanceAndMatch(const PointCloud& cloud, const Mesh& coarse, const nlohmann::json& truth, const std::vector<CodedPlanarMesh>& ts,
+                         const SplitParams& sp) {
+    Enhanced e;
     EnhanceParams p;
     p.split.split = sp;
-    const EnhanceResult res = runEnhance(cloud, coarse, ts, p);
-    const WallResult& w = res.split.walls[0];
-    const std::vector<Box> boxes = truthBoxes(truth, w, cloud.origin);
+    e.res = runEnhance(cloud, coarse, ts, p);
+    e.boxes = truthBoxes(truth, e.res.split.walls[0], cloud.origin);
+    for (const WallPlacement& wp : e.res.placements[0]) e.tps.push_back(wp.placement);
+    std::vector<Box2> tb;
+    for (const Box& b : e.boxes) tb.push_back({b.x0, b.y0, b.x1, b.y1});
+    e.match = matchPlacementsToBoxes(e.tps, ts, tb, 0.1);
+    return e;
+}
+
+void enhanceCase(const std::string& name, const PointCloud& cloud, const Mesh& coarse, const nlohmann::json& truth,
+                 const std::vector<CodedPlanarMesh>& ts, const SplitParams& sp, const char* mode) {
+    const Enhanced e = enhanceAndMatch(cloud, coarse, truth, ts, sp);
+    const WallResult& w = e.res.split.walls[0];
     Row r;
     r.name = name;
     r.mode = mode;
     const std::vector<double> tf = truthLines(truth, w, cloud.origin, false), tc = truthLines(truth, w, cloud.origin, true);
-    splitMetrics(r, w.grid, boxes, &tf, &tc);
-    r.placed = static_cast<int>(res.placements[0].size());
-    std::vector<TemplatePlacement> tps;
-    for (const WallPlacement& wp : res.placements[0]) tps.push_back(wp.placement);
-    std::vector<Box2> tb;
-    for (const Box& b : boxes) tb.push_back({b.x0, b.y0, b.x1, b.y1});
-    for (int m : matchPlacementsToBoxes(tps, ts, tb, 0.1)) (m >= 0 ? r.right : r.off) += 1;
+    splitMetrics(r, w.grid, e.boxes, &tf, &tc);
+    r.placed = static_cast<int>(e.tps.size());
+    for (int m : e.match) (m >= 0 ? r.right : r.off) += 1;
     rows.push_back(r);
 }
 
@@ -270,6 +285,14 @@ void syntheticCase(const synth::BuildingSpec& spec, double occlusion, const std:
 
 const FaceCode kRecess{SculptOp::Difference, 0.25, 0.0, SculptDirection::Into};
 
+// The templates of the tall-ground and gabled-shops streets (their opening sizes, building_spec.cpp).
+std::vector<CodedPlanarMesh> tallGroundTemplates() {
+    return {rectangleTemplate("window", 1.3, 1.8, {kRecess}), rectangleTemplate("small", 0.9, 1.1, {kRecess}), rectangleTemplate("wide", 2.4, 1.8, {kRecess})};
+}
+std::vector<CodedPlanarMesh> gabledShopsTemplates() {
+    return {rectangleTemplate("window", 1.2, 1.6, {kRecess}), rectangleTemplate("shop", 2.2, 2.4, {kRecess}), rectangleTemplate("door", 1.2, 2.5, {kRecess})};
+}
+
 // --seeds: one synthetic building over seeds × occlusions, one line per case (placed / right / off), and
 // with --detail every off placement: its floor and tile, template, hole box, whether it was replicated
 // (and from which floor), the nearest truth box, and the floor's replication note.
@@ -279,16 +302,11 @@ struct SeedTotals {
 
 SeedTotals detailCase(const std::string& name, const PointCloud& cloud, const Mesh& coarse, const nlohmann::json& truth,
                       const std::vector<CodedPlanarMesh>& ts, const SplitParams& sp, bool detail) {
-    EnhanceParams p;
-    p.split.split = sp;
-    const EnhanceResult res = runEnhance(cloud, coarse, ts, p);
-    const WallResult& w = res.split.walls[0];
-    const std::vector<Box> boxes = truthBoxes(truth, w, cloud.origin);
-    std::vector<TemplatePlacement> tps;
-    for (const WallPlacement& wp : res.placements[0]) tps.push_back(wp.placement);
-    std::vector<Box2> tb;
-    for (const Box& b : boxes) tb.push_back({b.x0, b.y0, b.x1, b.y1});
-    const std::vector<int> m = matchPlacementsToBoxes(tps, ts, tb, 0.1);
+    const Enhanced e = enhanceAndMatch(cloud, coarse, truth, ts, sp);
+    const WallResult& w = e.res.split.walls[0];
+    const std::vector<Box>& boxes = e.boxes;
+    const std::vector<TemplatePlacement>& tps = e.tps;
+    const std::vector<int>& m = e.match;
     SeedTotals t;
     t.placed = static_cast<int>(tps.size());
     for (int k : m) (k >= 0 ? t.right : t.off) += 1;
@@ -376,11 +394,7 @@ int main(int argc, char** argv) {
             return 0;
         }
         const synth::BuildingSpec spec = synth::namedBuilding(building);
-        const std::vector<CodedPlanarMesh> ts =
-            building == "tall-ground" ? std::vector<CodedPlanarMesh>{rectangleTemplate("window", 1.3, 1.8, {kRecess}), rectangleTemplate("small", 0.9, 1.1, {kRecess}),
-                                                                     rectangleTemplate("wide", 2.4, 1.8, {kRecess})}
-                                      : std::vector<CodedPlanarMesh>{rectangleTemplate("window", 1.2, 1.6, {kRecess}), rectangleTemplate("shop", 2.2, 2.4, {kRecess}),
-                                                                     rectangleTemplate("door", 1.2, 2.5, {kRecess})};
+        const std::vector<CodedPlanarMesh> ts = building == "tall-ground" ? tallGroundTemplates() : gabledShopsTemplates();
         SeedTotals sum;
         for (double o : occ)
             for (double sd : seedList) {
@@ -404,10 +418,7 @@ int main(int argc, char** argv) {
         saGibbsCase("original_facade_01.txt", "", sp, mode);
     }
     if (!quick) {
-        const std::vector<CodedPlanarMesh> tall{rectangleTemplate("window", 1.3, 1.8, {kRecess}), rectangleTemplate("small", 0.9, 1.1, {kRecess}),
-                                                rectangleTemplate("wide", 2.4, 1.8, {kRecess})};
-        const std::vector<CodedPlanarMesh> shops{rectangleTemplate("window", 1.2, 1.6, {kRecess}), rectangleTemplate("shop", 2.2, 2.4, {kRecess}),
-                                                 rectangleTemplate("door", 1.2, 2.5, {kRecess})};
+        const std::vector<CodedPlanarMesh> tall = tallGroundTemplates(), shops = gabledShopsTemplates();
         const std::string src = FENESTRA_SOURCE_DIR;
         const PointCloud sample = readPointCloud(src + "/assets/scans/scan.ply");
         const Mesh sampleMesh = readMesh(src + "/assets/scans/coarse.obj");
