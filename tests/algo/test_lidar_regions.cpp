@@ -105,6 +105,7 @@ EnhancedScan enhanceGabledShops(double occlusion, std::uint64_t seed, const std:
 // differ by 1.2 m in width); anything else is off (a phantom, a wrong template or position).
 struct Score {
     int right = 0, off = 0, replicated = 0;
+    int replicatedOff = 0;  // of the off ones, those replication put there
 };
 Score score(const std::vector<WallPlacement>& ps, const std::vector<CodedPlanarMesh>& ts, const std::vector<Opening2D>& truth) {
     std::vector<TemplatePlacement> tp;
@@ -116,6 +117,7 @@ Score score(const std::vector<WallPlacement>& ps, const std::vector<CodedPlanarM
     for (std::size_t i = 0; i < ps.size(); ++i) {
         s.replicated += ps[i].placement.replicated;
         (m[i] >= 0 ? s.right : s.off) += 1;
+        s.replicatedOff += ps[i].placement.replicated && m[i] < 0;
     }
     return s;
 }
@@ -286,19 +288,12 @@ TEST(EnhanceEvidence, GabledShopsUnderTreesNoWindowInTheShopBandOrTheSky) {
         const std::vector<Opening2D> all = truthElements(truth, 0, w.wall.frame, sc.scan.cloud.origin);
         ASSERT_EQ(all.size(), 23u);
         const Score s = score(r.placements[0], ts, all);
-        std::vector<TemplatePlacement> tp;
-        std::vector<Box2> boxes;
-        for (const WallPlacement& wp : r.placements[0]) tp.push_back(wp.placement);
-        for (const Opening2D& o : all) boxes.push_back({o.x0, o.y0, o.x1, o.y1});
-        const std::vector<int> m = matchPlacementsToBoxes(tp, ts, boxes, 0.1);
-        int replicatedOff = 0;
-        for (std::size_t i = 0; i < tp.size(); ++i) replicatedOff += tp[i].replicated && m[i] < 0;
         std::printf("[ evidence ] gabled-shops 25 %% seed %llu: %zu placements (%d replicated), %d right, %d off (%d of them replicated)\n",
-                    static_cast<unsigned long long>(c.seed), tp.size(), s.replicated, s.right, s.off, replicatedOff);
+                    static_cast<unsigned long long>(c.seed), r.placements[0].size(), s.replicated, s.right, s.off, s.replicatedOff);
         for (const FloorRow& f : w.grid.floors) std::printf("    floor [%.2f, %.2f]: %s\n", f.bottom, f.top, f.replication.c_str());
         EXPECT_EQ(s.right, c.right) << "seed " << c.seed;
         EXPECT_EQ(s.off, c.off) << "seed " << c.seed;
-        EXPECT_EQ(replicatedOff, 0) << "seed " << c.seed << ": replication invented or misplaced a window";
+        EXPECT_EQ(s.replicatedOff, 0) << "seed " << c.seed << ": replication invented or misplaced a window";
         ASSERT_FALSE(w.grid.floors.empty());
         EXPECT_EQ(w.grid.floors[0].replicatedTiles, 0) << "seed " << c.seed << ": the shop band's visible part shows no window-like opening";
     }
