@@ -488,7 +488,8 @@ static void splitRegion(const std::vector<glm::dvec2>& points, double width, dou
             std::vector<double> sills;
             for (std::size_t k = 1; k < g.floorLines.size(); ++k) sills.push_back(lowestAbove(g.floorLines[k]) - g.floorLines[k]);
             std::nth_element(sills.begin(), sills.begin() + static_cast<long>(sills.size() / 2), sills.end());
-            double y = lowestAbove(g.floorLines.front()) - sills[sills.size() / 2];
+            const double lowestRow = lowestAbove(g.floorLines.front());
+            double y = lowestRow - sills[sills.size() / 2];
             // Unless the band is no blank wall but hidden: a strip with no points across the region's
             // whole width (a canopy over the shop front; NUIST building 2 at 3.3-4.2 m) between the
             // bottom and the lowest row is what separates the floors, and the line lies in its middle.
@@ -496,7 +497,7 @@ static void splitRegion(const std::vector<glm::dvec2>& points, double width, dou
             // dropped, and the row's lowest boundary point is a window's side, not its sill (4.20 m
             // for the truth's 3.81 m).
             const double c = std::max(0.05, 2.0 * g.spacing);
-            const std::size_t rows = static_cast<std::size_t>(lowestAbove(g.floorLines.front()) / c), cols = static_cast<std::size_t>(width / c) + 1;
+            const std::size_t rows = static_cast<std::size_t>(lowestRow / c), cols = static_cast<std::size_t>(width / c) + 1;
             if (rows > 0 && rows < 100000 && cols < 100000) {
                 std::vector<std::vector<char>> seen(rows, std::vector<char>(cols, 0));
                 for (const auto& q : points)
@@ -745,8 +746,9 @@ static void splitRegion(const std::vector<glm::dvec2>& points, double width, dou
                     }
                     return true;
                 };
+                const std::vector<Run> allRuns = runsOf(composite, unknown);
                 std::vector<Run> runs;
-                for (const Run& r : runsOf(composite, unknown))
+                for (const Run& r : allRuns)
                     if (!r.touchA && !r.touchB) runs.push_back(r);
                 std::vector<double> widths;
                 for (const Run& r : runs) widths.push_back(static_cast<double>(r.b - r.a));
@@ -775,7 +777,7 @@ static void splitRegion(const std::vector<glm::dvec2>& points, double width, dou
                     std::vector<char> unk2 = unknown;
                     std::vector<Run> runs2;
                     bool edited = false;
-                    for (const Run& r : runsOf(composite, unknown)) {
+                    for (const Run& r : allRuns) {
                         if (!r.touchA && !r.touchB) {
                             runs2.push_back(r);
                             continue;
