@@ -23,6 +23,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <set>
 #include <thread>
 
@@ -99,42 +100,44 @@ int horizontalEpsg(int code) {
     return it == compound.end() ? code : it->second;
 }
 
+// The header of a LAS/LAZ file (laz::parseLasHeader), nullopt when it cannot be read or is not LAS.
+std::optional<laz::LasHeader> lasHeader(const std::string& path, std::ifstream& in) {
+    std::uint8_t h[375];  // the LAS 1.4 header; 1.0–1.3 headers are 227 bytes
+    in.read(reinterpret_cast<char*>(h), sizeof h);
+    try {
+        return laz::parseLasHeader(h, static_cast<std::size_t>(in.gcount()), path);
+    } catch (const Error&) {
+        return std::nullopt;
+    }
+}
+
 // The EPSG code a LAS/LAZ file's projection VLRs declare (laz::declaredEpsg), 0 when none or when
 // the header or VLRs do not parse. Reads the header and VLRs only.
 int lasEpsg(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
-    std::uint8_t h[375];  // the LAS 1.4 header; 1.0–1.3 headers are 227 bytes
-    in.read(reinterpret_cast<char*>(h), sizeof h);
+    const std::optional<laz::LasHeader> las = lasHeader(path, in);
+    std::error_code ec;
+    if (!las || las->pointOffset < las->headerSize || las->pointOffset > fs::file_size(path, ec) || ec) return 0;
+    std::vector<std::uint8_t> area(las->pointOffset - las->headerSize);
+    in.clear();
+    in.seekg(las->headerSize);
+    if (!in.read(reinterpret_cast<char*>(area.data()), static_cast<std::streamsize>(area.size()))) return 0;
     try {
-        const laz::LasHeader las = laz::parseLasHeader(h, static_cast<std::size_t>(in.gcount()), path);
-        std::error_code ec;
-        if (las.pointOffset < las.headerSize || las.pointOffset > fs::file_size(path, ec) || ec) return 0;
-        std::vector<std::uint8_t> area(las.pointOffset - las.headerSize);
-        in.clear();
-        in.seekg(las.headerSize);
-        if (!in.read(reinterpret_cast<char*>(area.data()), static_cast<std::streamsize>(area.size()))) return 0;
-        return laz::declaredEpsg(laz::parseVlrs(area.data(), area.size(), las.headerSize, las.numVlrs, path), area.data(), las.headerSize);
+        return laz::declaredEpsg(laz::parseVlrs(area.data(), area.size(), las->headerSize, las->numVlrs, path), area.data(), las->headerSize);
     } catch (const Error&) {
         return 0;
     }
 }
 
-// The bounding box a LAS/LAZ header states (parseLasHeader, the LAZ layer's own header reader), so
-// a tile that meets no building is never decoded. False when the file is not LAS or the box is
-// unusable: the tile is then decoded, and a damaged one reported, as any other.
+// The bounding box a LAS/LAZ header states, so a tile that meets no building is never decoded.
+// False when the file is not LAS or the box is unusable: the tile is then decoded, and a damaged
+// one reported, as any other.
 bool lasBounds(const std::string& path, glm::dvec3& lo, glm::dvec3& hi) {
-    FILE* f = std::fopen(path.c_str(), "rb");
-    if (!f) return false;
-    std::uint8_t h[375];  // the LAS 1.4 header; 1.0–1.3 headers are 227 bytes
-    const std::size_t n = std::fread(h, 1, sizeof h, f);
-    std::fclose(f);
-    try {
-        const laz::LasHeader las = laz::parseLasHeader(h, n, path);
-        lo = {las.minXYZ[0], las.minXYZ[1], las.minXYZ[2]};
-        hi = {las.maxXYZ[0], las.maxXYZ[1], las.maxXYZ[2]};
-    } catch (const Error&) {
-        return false;
-    }
+    std::ifstream in(path, std::ios::binary);
+    const std::optional<laz::LasHeader> las = lasHeader(path, in);
+    if (!las) return false;
+    lo = {las->minXYZ[0], las->minXYZ[1], las->minXYZ[2]};
+    hi = {las->maxXYZ[0], las->maxXYZ[1], las->maxXYZ[2]};
     return std::isfinite(lo.x + lo.y + lo.z + hi.x + hi.y + hi.z) && lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z;
 }
 
