@@ -49,26 +49,11 @@ void pooledRows(const T* data, std::size_t rowStride, const PixelRect& r, bool h
     const int units = horizontal ? r.h : r.w;
     const int length = horizontal ? r.w : r.h;
     const ResamplingTaps taps = resamplingTaps(length, samples, Resampling::Area);
-    out = ImageRgbF(samples, units);
     if (horizontal) {
-        for (int y = 0; y < units; ++y) {
-            const T* src = data + static_cast<std::size_t>(r.y + y) * rowStride + 3 * static_cast<std::size_t>(r.x);
-            float* dst = out.row(y);
-            for (int j = 0; j < samples; ++j) {
-                float a0 = 0, a1 = 0, a2 = 0;
-                for (int t = taps.begin[j]; t < taps.begin[j + 1]; ++t) {
-                    const T* px = src + 3 * taps.index[t];
-                    const float w = taps.weight[t];
-                    a0 += w * px[0];
-                    a1 += w * px[1];
-                    a2 += w * px[2];
-                }
-                dst[3 * j] = a0;
-                dst[3 * j + 1] = a1;
-                dst[3 * j + 2] = a2;
-            }
-        }
+        out = resampleRows(data + static_cast<std::size_t>(r.y) * rowStride + 3 * static_cast<std::size_t>(r.x), rowStride, units, taps);
     } else {
+        // Along the columns without a transposed copy: whole image rows weighted into one output row.
+        out = ImageRgbF(samples, units);
         std::vector<float> acc(3 * static_cast<std::size_t>(units));
         for (int j = 0; j < samples; ++j) {
             std::fill(acc.begin(), acc.end(), 0.0f);

@@ -33,10 +33,25 @@ std::vector<float> gaussianKernel(int taps, double sigma) {
     return out;
 }
 
-// Resamples each row of `rows` rows (3 channels, `stride` values apart) from `inWidth` to the
-// taps' output width.
+// Resamples the columns of `in` to the taps' output height (row by row, so the inner loop runs
+// along contiguous memory).
+ImageRgbF resampleColumns(const ImageRgbF& in, const ResamplingTaps& taps) {
+    const int outHeight = static_cast<int>(taps.begin.size()) - 1;
+    ImageRgbF out(in.width, outHeight);
+    const int n = 3 * in.width;
+    for (int y = 0; y < outHeight; ++y) {
+        float* dst = out.row(y);
+        for (int t = taps.begin[static_cast<std::size_t>(y)]; t < taps.begin[static_cast<std::size_t>(y) + 1]; ++t) {
+            const float* src = in.row(taps.index[static_cast<std::size_t>(t)]);
+            const float w = taps.weight[static_cast<std::size_t>(t)];
+            for (int i = 0; i < n; ++i) dst[i] += w * src[i];
+        }
+    }
+    return out;
+}
+
 template <typename T>
-ImageRgbF resampleRows(const T* data, std::size_t stride, int rows, const ResamplingTaps& taps) {
+ImageRgbF resampleRowsOf(const T* data, std::size_t stride, int rows, const ResamplingTaps& taps) {
     const int outWidth = static_cast<int>(taps.begin.size()) - 1;
     ImageRgbF out(outWidth, rows);
     for (int y = 0; y < rows; ++y) {
@@ -54,23 +69,6 @@ ImageRgbF resampleRows(const T* data, std::size_t stride, int rows, const Resamp
             dst[3 * j] = a0;
             dst[3 * j + 1] = a1;
             dst[3 * j + 2] = a2;
-        }
-    }
-    return out;
-}
-
-// Resamples the columns of `in` to the taps' output height (row by row, so the inner loop runs
-// along contiguous memory).
-ImageRgbF resampleColumns(const ImageRgbF& in, const ResamplingTaps& taps) {
-    const int outHeight = static_cast<int>(taps.begin.size()) - 1;
-    ImageRgbF out(in.width, outHeight);
-    const int n = 3 * in.width;
-    for (int y = 0; y < outHeight; ++y) {
-        float* dst = out.row(y);
-        for (int t = taps.begin[static_cast<std::size_t>(y)]; t < taps.begin[static_cast<std::size_t>(y) + 1]; ++t) {
-            const float* src = in.row(taps.index[static_cast<std::size_t>(t)]);
-            const float w = taps.weight[static_cast<std::size_t>(t)];
-            for (int i = 0; i < n; ++i) dst[i] += w * src[i];
         }
     }
     return out;
@@ -111,6 +109,14 @@ ResamplingTaps resamplingTaps(int inLen, int outLen, Resampling mode) {
         t.begin.push_back(static_cast<int>(t.index.size()));
     }
     return t;
+}
+
+ImageRgbF resampleRows(const std::uint8_t* data, std::size_t stride, int rows, const ResamplingTaps& taps) {
+    return resampleRowsOf(data, stride, rows, taps);
+}
+
+ImageRgbF resampleRows(const float* data, std::size_t stride, int rows, const ResamplingTaps& taps) {
+    return resampleRowsOf(data, stride, rows, taps);
 }
 
 ImageRgbF resize(const ImageRgb8& image, const PixelRect& region, int width, int height, Resampling mode) {

@@ -43,6 +43,11 @@ struct ResamplingTaps {
 /// The taps that resample `inLen` samples to `outLen` (both > 0).
 ResamplingTaps resamplingTaps(int inLen, int outLen, Resampling mode);
 
+/// `rows` rows of interleaved RGB samples, `stride` values apart starting at `data`, each resampled
+/// along the row by `taps` (output width: the taps' output length).
+ImageRgbF resampleRows(const std::uint8_t* data, std::size_t stride, int rows, const ResamplingTaps& taps);
+ImageRgbF resampleRows(const float* data, std::size_t stride, int rows, const ResamplingTaps& taps);
+
 /// `region` of an 8-bit image resampled to width × height (separable: along rows, then columns).
 ImageRgbF resize(const ImageRgb8& image, const PixelRect& region, int width, int height, Resampling mode);
 ImageRgbF resize(const ImageRgbF& image, int width, int height, Resampling mode);
