@@ -21,8 +21,9 @@ struct Chain {
     std::vector<double> dark;   // per unit: minus the mean grey value (windows are mostly darker than the wall)
     std::vector<double> contrast;  // per unit (rows only): |mean grey inside the mask - outside|; 0 without a mask
     std::vector<double> edge;   // per boundary b (between unit b-1 and b; edge[0] = 0): mean |grey(b) - grey(b-1)| blurred along the units
-    // Columns without a mask, when the blur radii agree: the ROW profiles (band, dark) of the same
-    // passes, from which the window rows are found without reading the image again. Else empty.
+    // Columns without a mask, with floorRefineV on and when the blur radii agree: the ROW profiles
+    // (band, dark) of the same passes, from which the window rows are found without reading the
+    // image again. Else empty.
     std::vector<double> rowBand, rowDark;
 };
 
@@ -152,8 +153,9 @@ Chain regionProfiles(const ImageRgb8& image, const PixelRect& r, bool horizontal
         // band[x] = sum_y w |C(y+1, x) - C(y, x)|, C = g blurred horizontally by rb (across the columns).
         std::vector<double> band(static_cast<std::size_t>(W), 0.0), edge(static_cast<std::size_t>(W), 0.0), dark(static_cast<std::size_t>(W), 0.0);
         // The rows' band profile needs the image blurred vertically by bandBlur·H, which the edge
-        // pass below has when edgeBlur·H rounds to the same radius (the defaults).
-        const bool rows = !mask && needEdge && re == static_cast<int>(std::lround(p.bandBlur * H));
+        // pass below has when edgeBlur·H rounds to the same radius (the defaults). Only the floors'
+        // refinement reads them (floorColumnLines), so they are made only when it is on.
+        const bool rows = p.floorRefineV > 0.0 && !mask && needEdge && re == static_cast<int>(std::lround(p.bandBlur * H));
         if (rows) {
             c.rowBand.assign(static_cast<std::size_t>(H), 0.0);
             c.rowDark.assign(static_cast<std::size_t>(H), 0.0);
