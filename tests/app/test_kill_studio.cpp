@@ -108,7 +108,7 @@ TEST(KillSafety, StudioKilledDuringAutosaveKeepsTheLastAutosaveAndOffersIt) {
     int runs = 0, inside = 0, keptPrevious = 0, wroteNew = 0, absent = 0;
     // Under load a kill may land later in the write than aimed: keep going (bounded) until enough
     // kills landed inside it.
-    for (int i = 0; i < killBudget(40) && (runs < killBudget(16) || inside < killBudget(6) || wroteNew < killBudget(3)); ++i) {
+    for (int i = 0; i < 40 && (runs < killBudget(16) || inside < killBudget(6) || wroteNew < killBudget(3)); ++i) {
         if (i % 4 == 3) {
             fs::remove(recovery);  // every fourth run is the session's first autosave
             prev = -1;

@@ -127,7 +127,7 @@ TEST(KillSafety, ConvertAndExportOutputsAreCompleteOrAbsent) {
         Tally t;
         // Under load (ctest -j, CI) a process may finish before its kill lands: keep killing, within a
         // bound, until enough kills landed, so the counts below do not depend on the machine's load.
-        for (int i = 0; i < killBudget(64) && (t.kills < killBudget(12) || t.insideWrite < killBudget(6)); ++i) {
+        for (int i = 0; i < 64 && (t.kills < killBudget(12) || t.insideWrite < killBudget(6)); ++i) {
             fs::remove_all(dir.file("out"));
             fs::create_directories(dir.file("out"));
             const long delay = static_cast<long>(rng() % static_cast<unsigned>(writeUs * 3 / 2));
@@ -168,7 +168,7 @@ TEST(KillSafety, EnhanceOutputsAreCompleteOrAbsent) {
     ASSERT_NE(reference.find("\"Window\""), std::string::npos) << "the detailed model has Window surfaces";
     std::mt19937 rng(11);
     Tally t;
-    for (int i = 0; i < killBudget(40) && (t.kills < killBudget(8) || t.insideWrite < killBudget(4)); ++i) {
+    for (int i = 0; i < 40 && (t.kills < killBudget(8) || t.insideWrite < killBudget(4)); ++i) {
         fs::remove_all(dir.file("out"));
         fs::create_directories(dir.file("out"));
         const long delay = static_cast<long>(rng() % static_cast<unsigned>(writeUs * 3 / 2 + 1));

@@ -26,7 +26,8 @@ namespace fenestra::test {
 
 /// `full` scaled by FENESTRA_KILL_SHARE (a fraction in (0, 1], default 1; anything else counts as
 /// 1), at least 1. The kill tests size their kill counts and the minimum counts they assert with
-/// it. The sanitized stage (scripts/sanitize.sh) runs a quarter: no sanitizer can report from a
+/// it; the bounds on their attempts stay whole, since under load many attempts land no kill where
+/// it was aimed (a quarter of 64 once gave 16 kills after the write and none inside it). The sanitized stage (scripts/sanitize.sh) runs a quarter: no sanitizer can report from a
 /// process killed with SIGKILL, so more kills there only repeat the Release suite's full check,
 /// at ~3 s per kill under ASan, while the recovery paths still run instrumented.
 inline int killBudget(int full) {
