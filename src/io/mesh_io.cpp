@@ -245,6 +245,10 @@ Mesh readOffMesh(const std::string& path, MeshFileInfo& info) {
         const std::string what = "face " + std::to_string(i) + " of " + std::to_string(nf);
         const std::size_t n = t.count(what);
         if (n < 3) throw ParseError(path, lineWhere(t.line()), what + " has fewer than 3 vertices");
+        // Each index takes at least two bytes of the file: a count beyond that is corrupt, and
+        // must not size an allocation (fuzz_off found a 1.3 GB one).
+        if (n > file.size() / 2)
+            throw ParseError(path, lineWhere(t.line()), what + " claims " + std::to_string(n) + " vertices, more than the file holds");
         std::vector<std::uint32_t> f(n);
         for (auto& idx : f) {
             const std::size_t v = t.count(what);
